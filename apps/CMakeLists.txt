@@ -1,0 +1,18 @@
+find_package(CLI11 CONFIG REQUIRED)
+find_package(tomlplusplus REQUIRED)
+
+# What every app links: the library, CLI11 and toml++ (apps/common is header-only app support).
+add_library(springs_app_support INTERFACE)
+target_include_directories(springs_app_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(springs_app_support INTERFACE springs::springs CLI11::CLI11 tomlplusplus::tomlplusplus)
+target_compile_definitions(springs_app_support INTERFACE SPRINGS_APP_VERSION="${PROJECT_VERSION}")
+if(SPRINGS_HAVE_RENDER)
+  target_link_libraries(springs_app_support INTERFACE springs::render)
+endif()
+
+foreach(app ex1_random ex2_spring)
+  add_executable(${app} ${app}.cpp)
+  target_link_libraries(${app} PRIVATE springs_app_support)
+  target_compile_options(${app} PRIVATE -Wall -Wextra)
+  install(TARGETS ${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endforeach()

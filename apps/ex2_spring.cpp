@@ -1,0 +1,421 @@
+/// ex2_spring: exercise 2 (section 3.2), two particles and one spring, parts a to d.
+///   a) the motion;  b) energies, and the largest dt with < 1 % energy variation per oscillation;
+///   c) damped: time for the amplitude to fall to 10 %, numeric for several dt and analytic;
+///   d) rotating spring: angular momentum, length, angular velocity, equilibrium length.
+
+#include "common/app.hpp"
+
+#include <springs/analysis/oscillation.hpp>
+#include <springs/analysis/rotating_spring.hpp>
+#include <springs/integrators/integrator.hpp>
+#include <springs/io/csv_writer.hpp>
+#include <springs/scenes/two_body.hpp>
+#include <springs/simulation.hpp>
+#include <springs/stability.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+using namespace springs;
+using springs::io::CsvWriter;
+using springs::io::Json;
+
+namespace {
+
+/// Everything ex2 can be told. Defaults are the exercise's values.
+struct Ex2Definition {
+  scenes::TwoBodyDefinition body;
+  std::string part = "all";                 ///< a, b, c, d or all
+  std::string integrator = "leapfrog";      ///< for the time series of every part
+  double dt = 1e-3;                         ///< time step of the time series [time]
+  double t_end = 10.0;                      ///< length of each part's time series [time]
+  long sample_every = 10;                   ///< CSV row every this many steps
+  double damped_kd = 0.5;                   ///< kd of part c [force time/length]
+  double rotation_speed = 5.0;              ///< speed of each mass in part d [length/time]
+  double tolerance = 0.01;                  ///< part b: allowed energy variation per oscillation [1]
+  long sweep_periods = 20;                  ///< part b: oscillations simulated per dt
+  double fraction = 0.1;                    ///< part c: amplitude fraction to reach [1]
+  std::string decay_dts = "0.001,0.002,0.005,0.01,0.02,0.05";  ///< part c: dt values [time]
+  std::uint64_t seed = 1;                   ///< ex2 draws no random numbers; recorded for uniformity
+  std::string out = "out/ex2_spring";
+};
+
+std::vector<double> parse_list(const std::string& text, const std::string& option) {
+  std::vector<double> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    char* end = nullptr;
+    const double x = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !(x > 0.0) || !(x < 1.0)) {
+      throw app::UsageError("option --" + option + ": value '" + item + "' is not allowed (allowed: numbers in (0, 1), comma-separated)");
+    }
+    out.push_back(x);
+  }
+  if (out.empty()) throw app::UsageError("option --" + option + ": empty list");
+  return out;
+}
+
+/// Runs the two-body system with `kind` and calls sample(t, model, v_n) every `every` steps.
+template <class Sample>
+RunResult simulate(const scenes::TwoBodyDefinition& body, IntegratorKind kind, double dt, double t_end, long every,
+                   Sample&& sample) {
+  return with_integrator(kind, [&](auto integrator) {
+    auto model = scenes::make_two_body(body);
+    const auto est = estimate_stability(model.system, model.forces.get<SpringForce>().springs);
+    RunSettings rs;
+    rs.dt = dt;
+    rs.steps = static_cast<long>(std::llround(t_end / dt));
+    rs.sample_every = every;
+    rs.stability_limit = est.leapfrog_dt;
+    return run_synchronized(model, integrator, rs, [&](long, double t, const Matrix2& v) {
+      sample(t, model, v);
+      return true;
+    });
+  });
+}
+
+double spring_length(const scenes::TwoBodyModel& m) { return (m.system.x.row(1) - m.system.x.row(0)).norm(); }
+
+const std::vector<std::string> energy_columns = {"E_k [energy]", "E_p [energy]", "E_spring [energy]", "E_tot [energy]"};
+
+// ---- part a: the motion ------------------------------------------------------------------------
+Json part_a(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::path& out) {
+  CsvWriter csv((out / "a_motion.csv").string(),
+                {"t [time]", "x1 [length]", "y1 [length]", "x2 [length]", "y2 [length]", "spring_length [length]"});
+  std::vector<double> t, len;
+  double x_cm_drift = 0.0;
+  const double x_cm0 = 0.5 * d.body.separation;
+  simulate(d.body, kind, d.dt, d.t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2&) {
+    t.push_back(time);
+    len.push_back(spring_length(m));
+    x_cm_drift = std::max(x_cm_drift, std::abs(m.system.centre_of_mass()[0] - x_cm0));
+    if ((t.size() - 1) % static_cast<std::size_t>(d.sample_every) == 0) {
+      const auto& x = m.system.x;
+      csv.row({time, x(0, 0), x(0, 1), x(1, 0), x(1, 1), len.back()});
+    }
+  });
+  const auto extrema = analysis::find_extrema(t, len);
+  const double period = analysis::mean_period(extrema);
+  const double analytic = scenes::two_body_period(d.body);
+  Json j;
+  j["csv"] = "a_motion.csv";
+  j["period_numeric"] = period;
+  j["period_analytic"] = analytic;
+  j["length_min"] = *std::min_element(len.begin(), len.end());
+  j["length_max"] = *std::max_element(len.begin(), len.end());
+  j["centre_of_mass_max_drift"] = x_cm_drift;
+  std::ostringstream a;
+  a << "The particles, released at rest with the spring stretched by " << d.body.separation - d.body.rest_length
+    << ", oscillate symmetrically about their fixed centre of mass (x = " << x_cm0
+    << ", drift " << x_cm_drift << "): the length swings between " << j["length_min"].number() << " and "
+    << j["length_max"].number() << " with period " << period << " (analytic 2 pi / sqrt(2 ks/m) = " << analytic << ").";
+  j["answer"] = a.str();
+  std::cout << "(a) " << a.str() << "\n";
+  return j;
+}
+
+// ---- part b: energies and the largest dt under the tolerance ----------------------------------
+/// Largest relative energy variation per oscillation at dt, or +inf if the run blew up.
+double energy_variation(const scenes::TwoBodyDefinition& body, IntegratorKind kind, double dt, long periods) {
+  const double period = scenes::two_body_period(body);
+  std::vector<double> t, e;
+  try {
+    simulate(body, kind, dt, periods * period, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2& v) {
+      t.push_back(time);
+      e.push_back(m.energies(v).total());
+    });
+  } catch (const SimulationError&) {
+    return std::numeric_limits<double>::infinity();
+  }
+  const double var = analysis::max_variation_per_period(t, e, period);
+  return std::isnan(var) ? std::numeric_limits<double>::infinity() : var;
+}
+
+Json dt_sweep(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::path& out) {
+  const std::string name = integrator_name(kind);
+  const double omega = scenes::two_body_omega(d.body);
+  CsvWriter csv((out / ("b_dt_sweep_" + name + ".csv")).string(),
+                {"dt [time]", "omega_dt [1]", "energy_variation_per_oscillation [1]"});
+  // A geometric grid from 1e-5 to 2.2/omega (just past the leap-frog limit 2/omega), then
+  // bisection between the last dt that passed and the first that failed.
+  double last_pass = 0.0, first_fail = 0.0;
+  const int points = 36;
+  const double lo = 1e-5, hi = 2.2 / omega;
+  for (int i = 0; i < points; ++i) {
+    const double dt = lo * std::pow(hi / lo, static_cast<double>(i) / (points - 1));
+    const double var = energy_variation(d.body, kind, dt, d.sweep_periods);
+    csv.row({dt, omega * dt, var});
+    if (var < d.tolerance) {
+      last_pass = dt;
+    } else if (first_fail == 0.0 && last_pass > 0.0) {
+      first_fail = dt;
+    }
+  }
+  Json j;
+  j["csv"] = "b_dt_sweep_" + name + ".csv";
+  if (last_pass > 0.0 && first_fail > 0.0) {
+    double a = last_pass, b = first_fail;
+    for (int it = 0; it < 30 && (b - a) > 1e-4 * a; ++it) {
+      const double mid = std::sqrt(a * b);
+      (energy_variation(d.body, kind, mid, d.sweep_periods) < d.tolerance ? a : b) = mid;
+    }
+    j["largest_dt"] = a;
+    j["omega_dt"] = omega * a;
+  } else {
+    j["largest_dt"] = nullptr;
+  }
+  return j;
+}
+
+Json part_b(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::path& out) {
+  CsvWriter csv((out / "b_energy.csv").string(), [] {
+    std::vector<std::string> c{"t [time]"};
+    c.insert(c.end(), energy_columns.begin(), energy_columns.end());
+    return c;
+  }());
+  const double period = scenes::two_body_period(d.body);
+  std::vector<double> t, e;
+  long n = 0;
+  simulate(d.body, kind, d.dt, d.t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2& v) {
+    const Energies en = m.energies(v);
+    t.push_back(time);
+    e.push_back(en.total());
+    if (n++ % d.sample_every == 0) csv.row({time, en.kinetic, en.potential, en.spring, en.total()});
+  });
+  auto model = scenes::make_two_body(d.body);
+  const auto est = estimate_stability(model.system, model.forces.get<SpringForce>().springs);
+  Json j;
+  j["csv"] = "b_energy.csv";
+  j["energy_initial"] = e.front();
+  j["energy_variation_per_oscillation"] = analysis::max_variation_per_period(t, e, period);
+  j["leapfrog_stability_limit_dt"] = est.leapfrog_dt;
+  j["tolerance"] = d.tolerance;
+  Json sweep;
+  sweep["leapfrog"] = dt_sweep(d, IntegratorKind::leapfrog, out);
+  sweep["euler"] = dt_sweep(d, IntegratorKind::euler, out);
+  j["largest_dt_under_tolerance"] = sweep;
+  std::ostringstream a;
+  const auto& lf = sweep["leapfrog"]["largest_dt"];
+  const auto& eu = sweep["euler"]["largest_dt"];
+  a << "With " << integrator_name(kind) << " at dt = " << d.dt << " the total energy " << e.front()
+    << " varies by " << j["energy_variation_per_oscillation"].number() * 100
+    << " % per oscillation: it is constant up to the integrator's bounded error. The largest dt with less than "
+    << d.tolerance * 100 << " % variation per oscillation is "
+    << (lf.kind() == Json::Kind::number ? std::to_string(lf.number()) : "not found") << " for leap-frog (omega dt = "
+    << (lf.kind() == Json::Kind::number ? std::to_string(lf.number() * scenes::two_body_omega(d.body)) : "-")
+    << "; it blows up above dt = " << est.leapfrog_dt << " = 2/omega) and "
+    << (eu.kind() == Json::Kind::number ? std::to_string(eu.number()) : "not found")
+    << " for explicit Euler, whose energy grows every step.";
+  j["answer"] = a.str();
+  std::cout << "(b) " << a.str() << "\n";
+  return j;
+}
+
+// ---- part c: damping ---------------------------------------------------------------------------
+Json part_c(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::path& out) {
+  scenes::TwoBodyDefinition body = d.body;
+  body.kd = d.damped_kd;
+  const double analytic = analysis::damped_spring_decay_time(body.mass, body.kd, d.fraction);
+  const double t_end = std::max(d.t_end, 1.5 * analytic);
+  {
+    std::vector<std::string> c{"t [time]"};
+    c.insert(c.end(), energy_columns.begin(), energy_columns.end());
+    c.push_back("spring_length [length]");
+    CsvWriter csv((out / "c_damped.csv").string(), c);
+    simulate(body, kind, d.dt, t_end, d.sample_every, [&](double time, const scenes::TwoBodyModel& m, const Matrix2& v) {
+      const Energies en = m.energies(v);
+      csv.row({time, en.kinetic, en.potential, en.spring, en.total(), spring_length(m)});
+    });
+  }
+  CsvWriter csv((out / "c_decay.csv").string(),
+                {"dt [time]", "decay_time_numeric [time]", "decay_time_analytic [time]", "relative_error [1]",
+                 "decay_rate_numeric [1/time]"});
+  Json rows = Json::array();
+  std::ostringstream per_dt;
+  for (double dt : parse_list(d.decay_dts, "decay-dts")) {
+    std::vector<double> t, r;
+    simulate(body, kind, dt, t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2&) {
+      t.push_back(time);
+      r.push_back(spring_length(m));
+    });
+    const auto m = analysis::measure_decay(t, r, body.rest_length, d.fraction);
+    const double rel = (m.time_to_fraction - analytic) / analytic;
+    csv.row({dt, m.time_to_fraction, analytic, rel, m.decay_rate});
+    Json row;
+    row["dt"] = dt;
+    row["decay_time"] = m.time_to_fraction;
+    row["relative_error"] = rel;
+    row["decay_rate"] = m.decay_rate;
+    rows.push_back(row);
+    per_dt << (per_dt.tellp() > 0 ? ", " : "") << m.time_to_fraction << " (dt = " << dt << ")";
+  }
+  Json j;
+  j["csv"] = "c_damped.csv";
+  j["decay_csv"] = "c_decay.csv";
+  j["kd"] = body.kd;
+  j["fraction"] = d.fraction;
+  j["decay_time_analytic"] = analytic;
+  j["decay_rate_analytic"] = body.kd / body.mass;
+  j["by_dt"] = rows;
+  std::ostringstream a;
+  a << "With kd = " << body.kd << " the amplitude |r| = ||x1 - x2| - L| falls to " << d.fraction * 100
+    << " % of its start after t = " << per_dt.str() << ". Analytically r'' + 2(kd/m) r' + 2(ks/m) r = 0 gives "
+    << "turning points decaying as exp(-(kd/m) t), so t = ln(" << 1.0 / d.fraction << ") m/kd = " << analytic
+    << ". The times differ with dt: leap-frog takes the damping force from the velocity half a step back, an "
+       "O(dt) error in the decay rate, so they converge to the analytic value as dt shrinks.";
+  j["answer"] = a.str();
+  std::cout << "(c) " << a.str() << "\n";
+  return j;
+}
+
+// ---- part d: the rotating spring ---------------------------------------------------------------
+Json part_d(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::path& out) {
+  scenes::TwoBodyDefinition body = d.body;
+  body.speed = d.rotation_speed;
+  std::vector<std::string> c{"t [time]", "angular_momentum [mass length^2/time]",
+                             "angular_momentum_half_step [mass length^2/time]", "spring_length [length]",
+                             "angular_velocity [1/time]"};
+  c.insert(c.end(), energy_columns.begin(), energy_columns.end());
+  CsvWriter csv((out / "d_rotation.csv").string(), c);
+  std::vector<double> t, len;
+  double j_min = std::numeric_limits<double>::infinity(), j_max = -j_min, j0 = 0.0, e0 = 0.0;
+  double w_min = j_min, w_max = -j_min;
+  long n = 0;
+  simulate(body, kind, d.dt, d.t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2& v) {
+    const Vector2 r = m.system.x.row(1) - m.system.x.row(0);
+    const Vector2 rdot = v.row(1) - v.row(0);
+    const double omega = (r[0] * rdot[1] - r[1] * rdot[0]) / r.squaredNorm();  // (r x rdot)/|r|^2
+    const double jn = m.system.angular_momentum(v);
+    if (n == 0) {
+      j0 = jn;
+      e0 = m.energies(v).total();
+    }
+    j_min = std::min(j_min, jn);
+    j_max = std::max(j_max, jn);
+    w_min = std::min(w_min, omega);
+    w_max = std::max(w_max, omega);
+    t.push_back(time);
+    len.push_back(r.norm());
+    if (n++ % d.sample_every == 0) {
+      const Energies en = m.energies(v);
+      csv.row({time, jn, m.system.angular_momentum(), r.norm(), omega, en.kinetic, en.potential, en.spring, en.total()});
+    }
+  });
+  analysis::RotatingSpring rot{body.mass, body.ks, body.rest_length, j0};
+  const double l_eq = rot.equilibrium_length();
+  // The centre of mass is at rest, so all of E0 is in the relative motion: U(l) = E0 at the turning points.
+  const auto [l_lo, l_hi] = rot.turning_points(e0);
+  // Numerically, l'' = 0 exactly where U'(l) = 0: interpolate l where the second difference of
+  // the sampled length changes sign.
+  double sum = 0.0;
+  int crossings = 0;
+  for (std::size_t i = 2; i + 1 < len.size(); ++i) {
+    const double a0 = len[i] - 2 * len[i - 1] + len[i - 2];
+    const double a1 = len[i + 1] - 2 * len[i] + len[i - 1];
+    if ((a0 < 0) != (a1 < 0)) {
+      const double w = a0 / (a0 - a1);
+      sum += len[i - 1] + w * (len[i] - len[i - 1]);
+      ++crossings;
+    }
+  }
+  const double l_eq_numeric = crossings > 0 ? sum / crossings : std::numeric_limits<double>::quiet_NaN();
+  const auto extrema = analysis::find_extrema(t, len);
+  double num_lo = std::numeric_limits<double>::infinity(), num_hi = -num_lo;
+  for (const auto& e : extrema) {
+    num_lo = std::min(num_lo, e.value);
+    num_hi = std::max(num_hi, e.value);
+  }
+  num_lo = std::min(num_lo, len.front());
+  double mean_length = 0.0;
+  for (double l : len) mean_length += l;
+  mean_length /= static_cast<double>(len.size());
+  Json j;
+  j["csv"] = "d_rotation.csv";
+  j["angular_momentum_initial"] = j0;
+  j["angular_momentum_relative_variation"] = (j_max - j_min) / std::abs(j0);
+  j["angular_velocity_min"] = w_min;
+  j["angular_velocity_max"] = w_max;
+  j["equilibrium_length_numeric"] = l_eq_numeric;
+  j["equilibrium_length_analytic"] = l_eq;
+  j["equilibrium_angular_velocity"] = rot.angular_velocity(l_eq);
+  j["turning_points_numeric"] = std::vector<double>{num_lo, num_hi};
+  j["turning_points_analytic"] = std::vector<double>{l_lo, l_hi};
+  j["mean_length"] = mean_length;
+  std::ostringstream a;
+  a << "The spring rotates about the centre of mass with angular momentum J = " << j0 << " (relative variation "
+    << j["angular_momentum_relative_variation"].number() << " with synchronised velocities; exactly conserved in the "
+    << "half-step form). Its length oscillates between " << num_lo << " and " << num_hi << " (analytic turning points "
+    << l_lo << " and " << l_hi << ") while the angular velocity swings between " << w_min << " and " << w_max
+    << ". The equilibrium length, where the length's acceleration vanishes, is " << l_eq_numeric
+    << " (analytic " << l_eq << ", from J^2/(mu l^3) = ks (l - L) with mu = m/2). It is longer than L = "
+    << body.rest_length << " because the rotating masses need a centripetal force, m omega^2 l/2, which only a "
+    << "stretched spring provides.";
+  j["answer"] = a.str();
+  std::cout << "(d) " << a.str() << "\n";
+  return j;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return app::run_main("ex2_spring", [&]() -> int {
+    Ex2Definition d;
+    app::Parameters p("ex2_spring",
+                      "Exercise 2 (section 3.2): two particles and one spring, in normalised units.\n"
+                      "Parts: a) motion, b) energies and the largest dt with < 1 % energy variation per "
+                      "oscillation (leap-frog and explicit Euler), c) damped decay to 10 % vs the analytic "
+                      "time, d) rotating spring: angular momentum, length, angular velocity, equilibrium "
+                      "length. Writes CSV files and summary.json to --out.");
+    p.add("part", d.part, "which part to run", {"a", "b", "c", "d", "all"});
+    p.add("mass", d.body.mass, "mass of each particle", "mass", app::Range::positive());
+    p.add("ks", d.body.ks, "spring constant", "force/length", app::Range::positive());
+    p.add("kd", d.body.kd, "damping constant in parts a, b and d", "force time/length", app::Range::non_negative());
+    p.add("damped-kd", d.damped_kd, "damping constant in part c", "force time/length", app::Range::positive());
+    p.add("L", d.body.rest_length, "spring rest length", "length", app::Range::positive());
+    p.add("separation", d.body.separation, "initial distance between the particles (x1 = 0)", "length",
+          app::Range::positive());
+    p.add("speed", d.body.speed, "initial speed perpendicular to the spring in parts a-c", "length/time",
+          app::Range::non_negative());
+    p.add("rotation-speed", d.rotation_speed, "initial speed of each mass in part d (opposite directions)",
+          "length/time", app::Range::non_negative());
+    p.add("dt", d.dt, "time step of the time series", "time", app::Range::positive(1.0));
+    p.add("t-end", d.t_end, "simulated time of each part", "time", app::Range::positive(1e6));
+    p.add("sample-every", d.sample_every, "write a CSV row every this many steps", "steps", app::Range::closed(1, 1e9));
+    p.add("integrator", d.integrator, "integrator for the time series", {"leapfrog", "euler"});
+    p.add("tolerance", d.tolerance, "part b: allowed relative energy variation per oscillation", "1",
+          app::Range::positive(1.0));
+    p.add("sweep-periods", d.sweep_periods, "part b: oscillations simulated per dt of the sweep", "periods",
+          app::Range::closed(2, 1e4));
+    p.add("fraction", d.fraction, "part c: amplitude fraction whose time is measured", "1", {0.0, 1.0, true, true});
+    p.add_text("decay-dts", d.decay_dts, "part c: comma-separated time steps to measure the decay time with [time]");
+    p.add_seed(d.seed);
+    p.add_text("out", d.out, "output folder");
+    if (!p.parse(argc, argv)) return app::exit_ok;
+    parse_list(d.decay_dts, "decay-dts");  // validate before any output
+    const IntegratorKind kind = parse_integrator(d.integrator);
+
+    const auto out = app::make_output_dir(d.out);
+    Json summary = app::summary_head("ex2_spring", p);
+    summary["note"] = "ex2 draws no random numbers; the seed is recorded for uniformity";
+    Json& results = summary["results"];
+    const bool all = d.part == "all";
+    try {
+      if (all || d.part == "a") results["a"] = part_a(d, kind, out);
+      if (all || d.part == "b") results["b"] = part_b(d, kind, out);
+      if (all || d.part == "c") results["c"] = part_c(d, kind, out);
+      if (all || d.part == "d") results["d"] = part_d(d, kind, out);
+      summary["status"] = interrupt_requested() ? "interrupted" : "completed";
+    } catch (const SimulationError& e) {
+      app::record_failure(summary, e);
+      summary.save((out / "summary.json").string());
+      throw;
+    }
+    summary.save((out / "summary.json").string());
+    std::cout << "wrote " << (out / "summary.json").string() << "\n";
+    return interrupt_requested() ? app::exit_interrupted : app::exit_ok;
+  });
+}
