@@ -1,0 +1,69 @@
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+# springs_app_test(NAME <test> APP <target> [ARGS <arg>...] [EXPECT_CODE <n>] [STDERR_REGEX <re>]
+#                  [CHECKS <python expression>...] [NO_OUTPUT])
+# Runs the app with --out <fresh folder>, checks its exit code (default 0), optionally that stderr
+# matches a regex, that every CHECKS expression holds for s = summary.json, or (NO_OUTPUT) that
+# the app wrote nothing at all.
+function(springs_app_test)
+  cmake_parse_arguments(T "NO_OUTPUT" "NAME;APP;EXPECT_CODE;STDERR_REGEX" "ARGS;CHECKS" ${ARGN})
+  if(NOT DEFINED T_EXPECT_CODE)
+    set(T_EXPECT_CODE 0)
+  endif()
+  string(REPLACE ";" "|" args "${T_ARGS}")
+  string(REPLACE ";" "|" checks "${T_CHECKS}")
+  add_test(NAME app.${T_NAME}
+    COMMAND ${CMAKE_COMMAND}
+      "-DAPP=$<TARGET_FILE:${T_APP}>" "-DARGS=${args}" "-DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/${T_NAME}"
+      "-DEXPECT_CODE=${T_EXPECT_CODE}" "-DSTDERR_REGEX=${T_STDERR_REGEX}" "-DCHECKS=${checks}"
+      "-DNO_OUTPUT=${T_NO_OUTPUT}" "-DPYTHON=${Python3_EXECUTABLE}"
+      "-DCHECKER=${CMAKE_CURRENT_SOURCE_DIR}/check_summary.py"
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_app_test.cmake
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+endfunction()
+
+set(S ${PROJECT_SOURCE_DIR}/scenarios)
+
+# ---- ex1 ------------------------------------------------------------------------------------------
+springs_app_test(NAME ex1.default APP ex1_random
+  CHECKS "s['status'] == 'completed'" "s['steps_taken'] == 1500" "s['parameters']['seed'] == '1'"
+         "abs(s['results']['velocity_variance_second_half'] / s['results']['velocity_variance_stationary'] - 1) < 0.5")
+springs_app_test(NAME ex1.scenario APP ex1_random ARGS --scenario ${S}/ex1_random.toml --steps 200
+  CHECKS "s['steps_taken'] == 200" "s['parameter_sources']['steps'] == 'command line'"
+         "s['parameter_sources']['dt'] == 'scenario'")
+springs_app_test(NAME ex1.normal_drifts APP ex1_random ARGS --distribution normal --steps 3000
+  CHECKS "abs(s['results']['velocity_mean_second_half'][0] - 2.5) < 0.5")
+springs_app_test(NAME ex1.bad_dt APP ex1_random ARGS --dt -1 EXPECT_CODE 2
+  STDERR_REGEX "option --dt: value -1 is not allowed \\(allowed: \\(0, 10\\]\\)" NO_OUTPUT)
+springs_app_test(NAME ex1.bad_choice APP ex1_random ARGS --distribution gauss EXPECT_CODE 2
+  STDERR_REGEX "option --distribution: value 'gauss' is not allowed \\(allowed: uniform, normal\\)" NO_OUTPUT)
+springs_app_test(NAME ex1.unknown_option APP ex1_random ARGS --frobnicate 3 EXPECT_CODE 2
+  STDERR_REGEX "frobnicate" NO_OUTPUT)
+
+# ---- ex2 ------------------------------------------------------------------------------------------
+springs_app_test(NAME ex2.part_a APP ex2_spring ARGS --part a --t-end 3
+  CHECKS "abs(s['results']['a']['period_numeric'] / s['results']['a']['period_analytic'] - 1) < 1e-4"
+         "abs(s['results']['a']['length_min'] - 0.2) < 1e-4")
+springs_app_test(NAME ex2.part_b APP ex2_spring ARGS --part b --t-end 3 --sweep-periods 5
+  CHECKS "s['results']['b']['energy_variation_per_oscillation'] < 1e-4"
+         "0.035 < s['results']['b']['largest_dt_under_tolerance']['leapfrog']['largest_dt'] < 0.055"
+         "1e-4 < s['results']['b']['largest_dt_under_tolerance']['euler']['largest_dt'] < 2e-3")
+springs_app_test(NAME ex2.part_c APP ex2_spring ARGS --scenario ${S}/ex2c_damped.toml --decay-dts 0.001,0.01
+  CHECKS "abs(s['results']['c']['by_dt'][0]['relative_error']) < 2e-3"
+         "abs(s['results']['c']['by_dt'][1]['relative_error']) < 2e-2"
+         "abs(s['results']['c']['decay_time_analytic'] - 4.605170186) < 1e-8")
+springs_app_test(NAME ex2.part_d APP ex2_spring ARGS --scenario ${S}/ex2d_rotating.toml
+  CHECKS "abs(s['results']['d']['angular_momentum_initial'] - 9) < 1e-9"
+         "abs(s['results']['d']['equilibrium_length_numeric'] - s['results']['d']['equilibrium_length_analytic']) < 1e-3"
+         "abs(s['results']['d']['turning_points_numeric'][1] - s['results']['d']['turning_points_analytic'][1]) < 1e-3")
+springs_app_test(NAME ex2.bad_part APP ex2_spring ARGS --part e EXPECT_CODE 2
+  STDERR_REGEX "option --part: value 'e' is not allowed" NO_OUTPUT)
+springs_app_test(NAME ex2.bad_scenario_key APP ex2_spring ARGS --scenario ${CMAKE_CURRENT_SOURCE_DIR}/bad_key.toml
+  EXPECT_CODE 2 STDERR_REGEX "bad_key.toml line 3: key 'spring_constant' is unknown" NO_OUTPUT)
+springs_app_test(NAME ex2.bad_scenario_type APP ex2_spring ARGS --scenario ${CMAKE_CURRENT_SOURCE_DIR}/bad_type.toml
+  EXPECT_CODE 2 STDERR_REGEX "bad_type.toml line 2: key 'dt' must be a number" NO_OUTPUT)
+springs_app_test(NAME ex2.bad_scenario_range APP ex2_spring ARGS --scenario ${CMAKE_CURRENT_SOURCE_DIR}/bad_range.toml
+  EXPECT_CODE 2 STDERR_REGEX "bad_range.toml line 2: key 'ks': value -3 is not allowed \\(allowed: \\(0, inf\\]\\)" NO_OUTPUT)
+springs_app_test(NAME ex2.blow_up_reported APP ex2_spring ARGS --part a --dt 0.5 EXPECT_CODE 3
+  STDERR_REGEX "non-finite state at step [0-9]+ \\(t = [0-9.e+-]+\\), particle [01].*above the estimated stability limit 0.447"
+  CHECKS "s['status'] == 'failed'" "s['failed_at_step'] > 0")
