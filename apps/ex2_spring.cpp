@@ -7,6 +7,7 @@
 
 #include <springs/analysis/oscillation.hpp>
 #include <springs/analysis/rotating_spring.hpp>
+#include <springs/energy_guard.hpp>
 #include <springs/integrators/integrator.hpp>
 #include <springs/io/csv_writer.hpp>
 #include <springs/scenes/two_body.hpp>
@@ -60,6 +61,8 @@ std::vector<double> parse_list(const std::string& text, const std::string& optio
 }
 
 /// Runs the two-body system with `kind` and calls sample(t, model, v_n) every `every` steps.
+/// The energy is checked at every sample: the system is closed, so runaway growth means the
+/// integrator is unstable at this dt (EnergyGuard), and the run stops with SimulationError.
 template <class Sample>
 RunResult simulate(const scenes::TwoBodyDefinition& body, IntegratorKind kind, double dt, double t_end, long every,
                    Sample&& sample) {
@@ -71,7 +74,9 @@ RunResult simulate(const scenes::TwoBodyDefinition& body, IntegratorKind kind, d
     rs.steps = static_cast<long>(std::llround(t_end / dt));
     rs.sample_every = every;
     rs.stability_limit = est.leapfrog_dt;
-    return run_synchronized(model, integrator, rs, [&](long, double t, const Matrix2& v) {
+    const EnergyGuard guard(model.energies(model.system.v), dt, est.leapfrog_dt);
+    return run_synchronized(model, integrator, rs, [&](long n, double t, const Matrix2& v) {
+      guard.check(n, t, model.energies(v));
       sample(t, model, v);
       return true;
     });

@@ -34,7 +34,7 @@ springs_app_test(NAME ex1.scenario APP ex1_random ARGS --scenario ${S}/ex1_rando
 springs_app_test(NAME ex1.normal_drifts APP ex1_random ARGS --distribution normal --steps 3000
   CHECKS "abs(s['results']['velocity_mean_second_half'][0] - 2.5) < 0.5")
 springs_app_test(NAME ex1.bad_dt APP ex1_random ARGS --dt -1 EXPECT_CODE 2
-  STDERR_REGEX "option --dt: value -1 is not allowed \\(allowed: \\(0, 10\\]\\)" NO_OUTPUT)
+  STDERR_REGEX "option --dt: value -1 is not allowed .allowed: .0, 10..\n" NO_OUTPUT)
 springs_app_test(NAME ex1.bad_choice APP ex1_random ARGS --distribution gauss EXPECT_CODE 2
   STDERR_REGEX "option --distribution: value 'gauss' is not allowed \\(allowed: uniform, normal\\)" NO_OUTPUT)
 springs_app_test(NAME ex1.unknown_option APP ex1_random ARGS --frobnicate 3 EXPECT_CODE 2
@@ -63,7 +63,7 @@ springs_app_test(NAME ex2.bad_scenario_key APP ex2_spring ARGS --scenario ${CMAK
 springs_app_test(NAME ex2.bad_scenario_type APP ex2_spring ARGS --scenario ${CMAKE_CURRENT_SOURCE_DIR}/bad_type.toml
   EXPECT_CODE 2 STDERR_REGEX "bad_type.toml line 2: key 'dt' must be a number" NO_OUTPUT)
 springs_app_test(NAME ex2.bad_scenario_range APP ex2_spring ARGS --scenario ${CMAKE_CURRENT_SOURCE_DIR}/bad_range.toml
-  EXPECT_CODE 2 STDERR_REGEX "bad_range.toml line 2: key 'ks': value -3 is not allowed \\(allowed: \\(0, inf\\]\\)" NO_OUTPUT)
+  EXPECT_CODE 2 STDERR_REGEX "bad_range.toml line 2: key 'ks': value -3 is not allowed .allowed: .0, inf..\n" NO_OUTPUT)
 springs_app_test(NAME ex2.blow_up_reported APP ex2_spring ARGS --part a --dt 0.5 EXPECT_CODE 3
-  STDERR_REGEX "non-finite state at step [0-9]+ \\(t = [0-9.e+-]+\\), particle [01].*above the estimated stability limit 0.447"
+  STDERR_REGEX "runaway energy at step [1-9][0-9]* .t = [0-9.e+-]+.: total energy .*above the estimated stability limit 0.447"
   CHECKS "s['status'] == 'failed'" "s['failed_at_step'] > 0")

@@ -6,6 +6,8 @@
 #include <springs/io/format.hpp>
 
 #include <cstdio>
+#include <iterator>
+#include <list>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -138,17 +140,17 @@ class Json {
           out += "[]";
         } else if (scalars) {
           out += '[';
-          for (std::size_t i = 0; i < items_.size(); ++i) {
-            if (i) out += ", ";
-            items_[i].write(out, indent);
+          for (auto it = items_.begin(); it != items_.end(); ++it) {
+            if (it != items_.begin()) out += ", ";
+            it->write(out, indent);
           }
           out += ']';
         } else {
           out += "[\n";
-          for (std::size_t i = 0; i < items_.size(); ++i) {
+          for (auto it = items_.begin(); it != items_.end(); ++it) {
             out += pad;
-            items_[i].write(out, indent + 2);
-            out += i + 1 < items_.size() ? ",\n" : "\n";
+            it->write(out, indent + 2);
+            out += std::next(it) != items_.end() ? ",\n" : "\n";
           }
           out += std::string(static_cast<std::size_t>(indent), ' ') + ']';
         }
@@ -160,12 +162,12 @@ class Json {
           break;
         }
         out += "{\n";
-        for (std::size_t i = 0; i < members_.size(); ++i) {
+        for (auto it = members_.begin(); it != members_.end(); ++it) {
           out += pad;
-          write_string(out, members_[i].first);
+          write_string(out, it->first);
           out += ": ";
-          members_[i].second.write(out, indent + 2);
-          out += i + 1 < members_.size() ? ",\n" : "\n";
+          it->second.write(out, indent + 2);
+          out += std::next(it) != members_.end() ? ",\n" : "\n";
         }
         out += std::string(static_cast<std::size_t>(indent), ' ') + '}';
         break;
@@ -177,8 +179,9 @@ class Json {
   bool bool_ = false;
   double number_ = 0.0;
   std::string string_;
-  std::vector<Json> items_;
-  std::vector<std::pair<std::string, Json>> members_;
+  // std::list: references returned by operator[] and push_back stay valid as members are added.
+  std::list<Json> items_;
+  std::list<std::pair<std::string, Json>> members_;
 };
 
 }  // namespace springs::io
