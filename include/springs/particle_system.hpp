@@ -111,10 +111,14 @@ class ParticleSystem {
   AngularMomentum<Dim> angular_momentum() const { return angular_momentum(v); }
 
   /// Index of the first particle whose position or velocity is not finite, or -1.
+  /// Tests each value with std::isfinite, which raises no floating-point exception (Eigen's
+  /// allFinite() computes x - x, an invalid operation for an infinite x).
   Index first_non_finite() const {
-    if (x.allFinite() && v.allFinite()) return -1;
-    for (Index i = 0; i < size(); ++i) {
-      if (!x.row(i).allFinite() || !v.row(i).allFinite()) return i;
+    const double* px = x.data();
+    const double* pv = v.data();
+    const Index n = x.size();
+    for (Index k = 0; k < n; ++k) {
+      if (!std::isfinite(px[k]) || !std::isfinite(pv[k])) return k / Dim;
     }
     return -1;
   }
