@@ -1,0 +1,395 @@
+#pragma once
+/// \file renderer.hpp
+/// Renderer<Dim>: draws particles, springs, circles and segments offscreen into an Image.
+
+#include <springs/render/camera.hpp>
+#include <springs/render/colour.hpp>
+#include <springs/render/image.hpp>
+#include <springs/render/osmesa_context.hpp>
+#include <springs/spring_list.hpp>
+#include <springs/types.hpp>
+
+#include <GL/gl.h>
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+namespace springs::render {
+
+/// How a Renderer draws; the defaults make a 1280x720 frame with 2x2 supersampling.
+struct RendererSettings {
+  int width = 1280;                     ///< output image width [pixels]
+  int height = 720;                     ///< output image height [pixels]
+  int supersample = 2;                  ///< draw at supersample times the size per axis, then average
+                                        ///< supersample x supersample blocks (anti-aliasing); 1 to 4
+  Colour background = colours::background;  ///< colour of every pixel nothing is drawn on
+  int circle_segments = 48;             ///< edges of the polygon that approximates a disc, >= 8
+  int sphere_slices = 24;               ///< sphere mesh divisions around the axis (3D), >= 6
+  int sphere_stacks = 16;               ///< sphere mesh divisions pole to pole (3D), >= 4
+  Vector3 light_direction{0.3, 0.4, 1.0};  ///< towards the light, camera frame: x right, y up,
+                                           ///< z towards the viewer; need not be normalised (3D)
+  double ambient = 0.25;                ///< fraction of a sphere's colour lit where the light does
+                                        ///< not reach (3D) [dimensionless], in [0, 1]
+};
+
+/// Draws one frame at a time with fixed-function OpenGL on an OSMesa context, at `supersample`
+/// times the output resolution, and box-filters the result into an Image of the output size.
+///
+/// 2D (Camera2D): later primitives cover earlier ones (no depth test); particles and circles are
+/// flat discs. 3D (Camera3D): depth-tested; particles are spheres with Lambert shading from a
+/// directional light fixed to the camera, ambient + (1 - ambient) max(0, n . l) times their colour.
+///
+/// Lengths passed as `radius` are world lengths; line widths are output pixels. The draw calls reuse
+/// member buffers, so a steady scene does not allocate after its first frame.
+/// Usage: begin_frame(camera); draw_...(...); const Image& image = end_frame();
+template <int Dim>
+class Renderer {
+  static_assert(Dim == 2 || Dim == 3, "springs renders 2D and 3D systems");
+
+ public:
+  using Camera = std::conditional_t<Dim == 2, Camera2D, Camera3D>;
+
+  explicit Renderer(const RendererSettings& settings = RendererSettings{})
+      : settings_(validated(settings)),
+        context_(settings_.width * settings_.supersample, settings_.height * settings_.supersample, Dim == 3 ? 24 : 0),
+        image_(settings_.width, settings_.height, settings_.background) {
+    build_unit_circle();
+    if constexpr (Dim == 3) build_unit_sphere();
+    row_sums_.resize(static_cast<std::size_t>(context_.width()) * OsmesaContext::channels);
+  }
+
+  const RendererSettings& settings() const { return settings_; }
+  int width() const { return settings_.width; }    ///< output width [pixels]
+  int height() const { return settings_.height; }  ///< output height [pixels]
+  double aspect() const { return static_cast<double>(settings_.width) / settings_.height; }
+
+  /// Clears the frame to the background colour and sets up `camera`.
+  void begin_frame(const Camera& camera) {
+    frame_start_ = std::chrono::steady_clock::now();
+    context_.make_current();
+    glViewport(0, 0, context_.width(), context_.height());
+    const Colour& b = settings_.background;
+    glClearColor(b.red / 255.0f, b.green / 255.0f, b.blue / 255.0f, 1.0f);
+    glClear(Dim == 3 ? GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT : GL_COLOR_BUFFER_BIT);
+    glDisable(GL_LIGHTING);
+    glDisable(GL_CULL_FACE);
+    glShadeModel(GL_SMOOTH);
+
+    glMatrixMode(GL_PROJECTION);
+    const Eigen::Matrix4d projection = camera.projection(aspect());
+    glLoadMatrixd(projection.data());  // Eigen's default storage is column-major, as OpenGL wants
+    glMatrixMode(GL_MODELVIEW);
+    glLoadIdentity();
+    if constexpr (Dim == 3) {
+      // The light is specified with an identity model-view, so its direction is in camera space.
+      const Eigen::Vector3d l = settings_.light_direction.transpose().normalized();
+      const GLfloat direction[4] = {static_cast<GLfloat>(l[0]), static_cast<GLfloat>(l[1]),
+                                    static_cast<GLfloat>(l[2]), 0.0f};
+      const GLfloat ambient = static_cast<GLfloat>(settings_.ambient);
+      const GLfloat diffuse = static_cast<GLfloat>(1.0 - settings_.ambient);
+      const GLfloat ambient_light[4] = {ambient, ambient, ambient, 1.0f};
+      const GLfloat diffuse_light[4] = {diffuse, diffuse, diffuse, 1.0f};
+      const GLfloat no_light[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+      glLightfv(GL_LIGHT0, GL_POSITION, direction);
+      glLightfv(GL_LIGHT0, GL_AMBIENT, ambient_light);
+      glLightfv(GL_LIGHT0, GL_DIFFUSE, diffuse_light);
+      glLightfv(GL_LIGHT0, GL_SPECULAR, no_light);
+      glLightModelfv(GL_LIGHT_MODEL_AMBIENT, no_light);
+      glEnable(GL_LIGHT0);
+      glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+      glEnable(GL_COLOR_MATERIAL);
+      glEnable(GL_NORMALIZE);
+      glEnable(GL_DEPTH_TEST);
+      glDepthFunc(GL_LESS);
+      const Eigen::Matrix4d view = camera.view();
+      glLoadMatrixd(view.data());
+    } else {
+      glDisable(GL_DEPTH_TEST);
+    }
+  }
+
+  /// Filled discs of one `radius` [length] at the rows of `centres` [length] (2D only), e.g. the
+  /// rigid obstacle circles.
+  void draw_circles(const Matrix<2>& centres, double radius, Colour colour) {
+    static_assert(Dim == 2, "draw_circles draws 2D discs; use draw_particles for spheres in 3D");
+    begin_batch();
+    for (Index i = 0; i < centres.rows(); ++i) add_disc(centres(i, 0), centres(i, 1), radius, colour);
+    flush_batch(GL_TRIANGLES);
+  }
+
+  /// Filled discs of radius radii[i] [length] at centres.row(i) [length] (2D only).
+  void draw_circles(const Matrix<2>& centres, const Eigen::VectorXd& radii, Colour colour) {
+    static_assert(Dim == 2, "draw_circles draws 2D discs; use draw_particles for spheres in 3D");
+    if (radii.size() != centres.rows()) {
+      throw std::invalid_argument("draw_circles: " + std::to_string(radii.size()) + " radii for " +
+                                  std::to_string(centres.rows()) + " centres");
+    }
+    begin_batch();
+    for (Index i = 0; i < centres.rows(); ++i) add_disc(centres(i, 0), centres(i, 1), radii[i], colour);
+    flush_batch(GL_TRIANGLES);
+  }
+
+  /// Every spring of `springs` as a line `line_width` [output pixels] wide between the positions
+  /// `x` [length] of its particles, coloured by its strain (|r| - L) / L with strain_colour():
+  /// blue compressed, light grey at rest length, red stretched, saturating at +-10 %.
+  void draw_springs(const Matrix<Dim>& x, const SpringList& springs, double line_width) {
+    if (springs.particle_count() != x.rows()) {
+      throw std::invalid_argument("draw_springs: spring list built for " + std::to_string(springs.particle_count()) +
+                                  " particles, positions for " + std::to_string(x.rows()));
+    }
+    begin_batch();
+    for (Index a = 0; a < springs.particle_count(); ++a) {
+      for (Index s = springs.offsets[a]; s < springs.offsets[a + 1]; ++s) {
+        const Index b = springs.other[s];
+        const double length = (x.row(b) - x.row(a)).norm();
+        const Colour colour = strain_colour((length - springs.rest_length[s]) / springs.rest_length[s]);
+        add_vertex(x.row(a), colour);
+        add_vertex(x.row(b), colour);
+      }
+    }
+    glLineWidth(static_cast<GLfloat>(line_width * settings_.supersample));
+    flush_batch(GL_LINES);
+  }
+
+  /// Straight segments from starts.row(k) to ends.row(k) [length], `line_width` [output pixels]
+  /// wide, e.g. walls in 2D or the edges of a box in 3D.
+  void draw_segments(const Matrix<Dim>& starts, const Matrix<Dim>& ends, Colour colour, double line_width) {
+    if (starts.rows() != ends.rows()) {
+      throw std::invalid_argument("draw_segments: " + std::to_string(starts.rows()) + " starts but " +
+                                  std::to_string(ends.rows()) + " ends");
+    }
+    begin_batch();
+    for (Index k = 0; k < starts.rows(); ++k) {
+      add_vertex(starts.row(k), colour);
+      add_vertex(ends.row(k), colour);
+    }
+    glLineWidth(static_cast<GLfloat>(line_width * settings_.supersample));
+    flush_batch(GL_LINES);
+  }
+
+  /// The particles at the rows of `x` [length], all of radius `radius` [length] and one colour:
+  /// flat discs in 2D, shaded spheres in 3D.
+  void draw_particles(const Matrix<Dim>& x, double radius, Colour colour) {
+    if constexpr (Dim == 2) {
+      begin_batch();
+      for (Index i = 0; i < x.rows(); ++i) add_disc(x(i, 0), x(i, 1), radius, colour);
+      flush_batch(GL_TRIANGLES);
+    } else {
+      begin_spheres();
+      for (Index i = 0; i < x.rows(); ++i) draw_sphere(x.row(i), radius, colour);
+      end_spheres();
+    }
+  }
+
+  /// As above with colours[i] for particle i (e.g. fixed particles in another colour).
+  void draw_particles(const Matrix<Dim>& x, double radius, const std::vector<Colour>& colours) {
+    if (static_cast<Index>(colours.size()) != x.rows()) {
+      throw std::invalid_argument("draw_particles: " + std::to_string(colours.size()) + " colours for " +
+                                  std::to_string(x.rows()) + " particles");
+    }
+    if constexpr (Dim == 2) {
+      begin_batch();
+      for (Index i = 0; i < x.rows(); ++i) add_disc(x(i, 0), x(i, 1), radius, colours[i]);
+      flush_batch(GL_TRIANGLES);
+    } else {
+      begin_spheres();
+      for (Index i = 0; i < x.rows(); ++i) draw_sphere(x.row(i), radius, colours[i]);
+      end_spheres();
+    }
+  }
+
+  /// Finishes the frame and returns it at the output size, row 0 at the top. The reference stays
+  /// valid, and the image unchanged, until the next end_frame().
+  const Image& end_frame() {
+    glFinish();
+    downsample();
+    last_frame_milliseconds_ =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame_start_).count();
+    return image_;
+  }
+
+  /// Wall time from the last begin_frame() to its end_frame() [milliseconds].
+  double last_frame_milliseconds() const { return last_frame_milliseconds_; }
+
+ private:
+  static RendererSettings validated(const RendererSettings& settings) {
+    auto require = [](bool condition, const std::string& what) {
+      if (!condition) throw std::invalid_argument("RendererSettings: " + what);
+    };
+    require(settings.width > 0 && settings.height > 0, "width and height must be positive");
+    require(settings.supersample >= 1 && settings.supersample <= 4, "supersample must be in [1, 4]");
+    require(settings.circle_segments >= 8, "circle_segments must be at least 8");
+    require(settings.sphere_slices >= 6 && settings.sphere_stacks >= 4, "sphere mesh too coarse");
+    require(settings.ambient >= 0.0 && settings.ambient <= 1.0, "ambient must be in [0, 1]");
+    require(settings.light_direction.norm() > 0.0, "light_direction must be non-zero");
+    return settings;
+  }
+
+  void build_unit_circle() {
+    const double pi = 3.14159265358979323846;
+    const int n = settings_.circle_segments;
+    unit_circle_.resize(static_cast<std::size_t>(n) + 1);
+    for (int k = 0; k <= n; ++k) {
+      const double angle = 2.0 * pi * (k % n) / n;
+      unit_circle_[k] = {std::cos(angle), std::sin(angle)};
+    }
+  }
+
+  /// A unit sphere as latitude-longitude rings: positions double as normals.
+  void build_unit_sphere() {
+    const double pi = 3.14159265358979323846;
+    const int slices = settings_.sphere_slices;
+    const int stacks = settings_.sphere_stacks;
+    sphere_vertices_.clear();
+    for (int j = 0; j <= stacks; ++j) {
+      const double polar = pi * j / stacks;
+      for (int i = 0; i <= slices; ++i) {
+        const double azimuth = 2.0 * pi * (i % slices) / slices;
+        sphere_vertices_.push_back(static_cast<GLfloat>(std::sin(polar) * std::cos(azimuth)));
+        sphere_vertices_.push_back(static_cast<GLfloat>(std::sin(polar) * std::sin(azimuth)));
+        sphere_vertices_.push_back(static_cast<GLfloat>(std::cos(polar)));
+      }
+    }
+    sphere_indices_.clear();
+    const auto vertex = [slices](int j, int i) { return static_cast<GLuint>(j * (slices + 1) + i); };
+    for (int j = 0; j < stacks; ++j) {
+      for (int i = 0; i < slices; ++i) {
+        sphere_indices_.insert(sphere_indices_.end(), {vertex(j, i), vertex(j + 1, i), vertex(j + 1, i + 1)});
+        sphere_indices_.insert(sphere_indices_.end(), {vertex(j, i), vertex(j + 1, i + 1), vertex(j, i + 1)});
+      }
+    }
+  }
+
+  void begin_batch() {
+    positions_.clear();
+    vertex_colours_.clear();
+  }
+
+  void add_vertex(const Vector<Dim>& point, Colour colour) {
+    positions_.push_back(static_cast<GLfloat>(point[0]));
+    positions_.push_back(static_cast<GLfloat>(point[1]));
+    positions_.push_back(Dim == 3 ? static_cast<GLfloat>(point[Dim - 1]) : 0.0f);
+    vertex_colours_.insert(vertex_colours_.end(), {colour.red, colour.green, colour.blue});
+  }
+
+  void add_point(double x, double y, Colour colour) {
+    positions_.insert(positions_.end(), {static_cast<GLfloat>(x), static_cast<GLfloat>(y), 0.0f});
+    vertex_colours_.insert(vertex_colours_.end(), {colour.red, colour.green, colour.blue});
+  }
+
+  /// A disc as a fan of triangles around its centre, written out as separate triangles so that
+  /// all discs of a call go in one glDrawArrays.
+  void add_disc(double cx, double cy, double radius, Colour colour) {
+    for (std::size_t k = 0; k + 1 < unit_circle_.size(); ++k) {
+      add_point(cx, cy, colour);
+      add_point(cx + radius * unit_circle_[k][0], cy + radius * unit_circle_[k][1], colour);
+      add_point(cx + radius * unit_circle_[k + 1][0], cy + radius * unit_circle_[k + 1][1], colour);
+    }
+  }
+
+  void flush_batch(GLenum mode) {
+    if (positions_.empty()) return;
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glEnableClientState(GL_COLOR_ARRAY);
+    glVertexPointer(3, GL_FLOAT, 0, positions_.data());
+    glColorPointer(3, GL_UNSIGNED_BYTE, 0, vertex_colours_.data());
+    glDrawArrays(mode, 0, static_cast<GLsizei>(positions_.size() / 3));
+    glDisableClientState(GL_COLOR_ARRAY);
+    glDisableClientState(GL_VERTEX_ARRAY);
+  }
+
+  void begin_spheres() {
+    glEnable(GL_LIGHTING);
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glEnableClientState(GL_NORMAL_ARRAY);
+    glVertexPointer(3, GL_FLOAT, 0, sphere_vertices_.data());
+    glNormalPointer(GL_FLOAT, 0, sphere_vertices_.data());
+  }
+
+  void draw_sphere(const Vector<Dim>& centre, double radius, Colour colour) {
+    glColor3ub(colour.red, colour.green, colour.blue);
+    glPushMatrix();
+    glTranslated(centre[0], centre[1], centre[Dim - 1]);
+    glScaled(radius, radius, radius);
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(sphere_indices_.size()), GL_UNSIGNED_INT,
+                   sphere_indices_.data());
+    glPopMatrix();
+  }
+
+  void end_spheres() {
+    glDisableClientState(GL_NORMAL_ARRAY);
+    glDisableClientState(GL_VERTEX_ARRAY);
+    glDisable(GL_LIGHTING);
+  }
+
+  /// Box filter: each output pixel is the rounded mean of a supersample x supersample block of the
+  /// RGBA buffer (rows bottom-up), written as RGB (rows top-down).
+  void downsample() {
+    switch (settings_.supersample) {
+      case 1: downsample_blocks<1>(); break;
+      case 2: downsample_blocks<2>(); break;
+      case 3: downsample_blocks<3>(); break;
+      default: downsample_blocks<4>(); break;
+    }
+  }
+
+  /// The S x S box filter. The S source rows of an output row are first summed into row_sums_
+  /// (a loop the compiler vectorises), then each block of S sums per channel is added and scaled:
+  /// mean = (sum * reciprocal + 2^15) / 2^16 with reciprocal = round(2^16 / S^2), exact for a
+  /// block of one colour.
+  template <int S>
+  void downsample_blocks() {
+    constexpr int source_channels = OsmesaContext::channels;
+    constexpr std::uint32_t reciprocal = (65536u + S * S / 2) / (S * S);
+    const int source_height = context_.height();
+    const std::size_t source_stride = static_cast<std::size_t>(context_.width()) * source_channels;
+    const std::uint8_t* source = context_.pixels();
+    std::uint16_t* sums = row_sums_.data();
+    for (int row = 0; row < settings_.height; ++row) {
+      const std::uint8_t* top = source + static_cast<std::size_t>(source_height - 1 - row * S) * source_stride;
+      for (std::size_t k = 0; k < source_stride; ++k) sums[k] = top[k];
+      for (int j = 1; j < S; ++j) {
+        const std::uint8_t* next = top - static_cast<std::size_t>(j) * source_stride;
+        for (std::size_t k = 0; k < source_stride; ++k) sums[k] = static_cast<std::uint16_t>(sums[k] + next[k]);
+      }
+      std::uint8_t* out = image_.row_data(row);
+      const std::uint16_t* block = sums;
+      for (int column = 0; column < settings_.width; ++column) {
+        std::uint32_t red = 0, green = 0, blue = 0;
+        for (int i = 0; i < S; ++i) {
+          red += block[i * source_channels];
+          green += block[i * source_channels + 1];
+          blue += block[i * source_channels + 2];
+        }
+        out[0] = static_cast<std::uint8_t>((red * reciprocal + 32768u) >> 16);
+        out[1] = static_cast<std::uint8_t>((green * reciprocal + 32768u) >> 16);
+        out[2] = static_cast<std::uint8_t>((blue * reciprocal + 32768u) >> 16);
+        out += Image::channels;
+        block += S * source_channels;
+      }
+    }
+  }
+
+  RendererSettings settings_;
+  OsmesaContext context_;
+  Image image_;
+  std::vector<std::array<double, 2>> unit_circle_;  ///< (cos, sin) at each disc vertex, closed
+  std::vector<GLfloat> sphere_vertices_;             ///< unit sphere positions = normals (3D)
+  std::vector<GLuint> sphere_indices_;               ///< sphere triangles (3D)
+  std::vector<GLfloat> positions_;                   ///< batch vertex positions, xyz [length]
+  std::vector<std::uint8_t> vertex_colours_;         ///< batch vertex colours, RGB8
+  std::vector<std::uint16_t> row_sums_;              ///< downsampling: vertical sums of one row
+  std::chrono::steady_clock::time_point frame_start_;
+  double last_frame_milliseconds_ = 0.0;
+};
+
+using Renderer2 = Renderer<2>;
+using Renderer3 = Renderer<3>;
+
+}  // namespace springs::render
