@@ -1,0 +1,301 @@
+// Offscreen rendering: pixels of known scenes, PNG round trips, the frame sink and the frame clock.
+//
+// Pixel tests pick pixels that lie wholly inside a shape, where every supersample sees the same
+// colour, so the box filter returns that colour exactly; edge pixels are never compared.
+
+#include <springs/render.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+using namespace springs;
+using namespace springs::render;
+using Catch::Matchers::Contains;
+using Catch::Matchers::WithinAbs;
+
+namespace {
+
+/// A fresh empty directory under the system's temporary folder.
+std::filesystem::path fresh_directory(const std::string& name) {
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / ("springs_test_render_" + name);
+  std::filesystem::remove_all(path);
+  std::filesystem::create_directories(path);
+  return path;
+}
+
+/// The pixel containing the projection of world point `point`.
+template <class Camera, class Point>
+Colour pixel_at(const Image& image, const Camera& camera, const Point& point) {
+  const PixelPosition p = camera.project(point, image.width(), image.height());
+  return image.pixel(static_cast<int>(p.column), static_cast<int>(p.row));
+}
+
+/// A small picture with two springs, two particles each, and an obstacle circle.
+struct Scene2D {
+  Matrix<2> x;
+  SpringList springs;
+  Matrix<2> circle_centres;
+  double circle_radius = 0.2;     // [length]
+  double particle_radius = 0.05;  // [length]
+
+  Scene2D() : x(4, 2), circle_centres(1, 2) {
+    x << -1.0, -0.5,  // stretched spring: length 0.8, rest 0.5, strain +60 %
+        -0.2, -0.5,   //
+        0.2, -0.5,    // compressed spring: length 0.8, rest 1.6, strain -50 %
+        1.0, -0.5;
+    springs = SpringList::build(4, {Spring{0, 1, 0.5, 1.0, 0.0}, Spring{2, 3, 1.6, 1.0, 0.0}});
+    circle_centres << -1.2, 0.5;
+  }
+};
+
+RendererSettings small_settings(int width, int height) {
+  RendererSettings settings;
+  settings.width = width;
+  settings.height = height;
+  return settings;
+}
+
+}  // namespace
+
+TEST_CASE("strain colour: grey at rest, blue compressed, red stretched, saturating at 10 %", "[render]") {
+  CHECK(strain_colour(0.0) == colours::relaxed);
+  CHECK(strain_colour(strain_saturation) == colours::stretched);
+  CHECK(strain_colour(0.7) == colours::stretched);
+  CHECK(strain_colour(-strain_saturation) == colours::compressed);
+  CHECK(strain_colour(-0.7) == colours::compressed);
+  CHECK(strain_colour(0.5 * strain_saturation) == mix(colours::relaxed, colours::stretched, 0.5));
+}
+
+TEST_CASE("Camera2D maps its centre to the image centre and fit() shows the whole box", "[render]") {
+  Camera2D camera;
+  camera.fit(Vector2(-1.0, 0.0), Vector2(3.0, 1.0), 0.5, 16.0 / 9.0);
+  // The box is 4 + 1 wide and 1 + 1 high; at aspect 16/9 the width decides: half height 2.5 * 9/16.
+  CHECK_THAT(camera.half_height, WithinAbs(2.5 * 9.0 / 16.0, 1e-12));
+  const PixelPosition centre = camera.project(Vector2(1.0, 0.5), 1280, 720);
+  CHECK_THAT(centre.column, WithinAbs(640.0, 1e-9));
+  CHECK_THAT(centre.row, WithinAbs(360.0, 1e-9));
+  const PixelPosition left = camera.project(Vector2(-1.5, 0.5), 1280, 720);
+  CHECK_THAT(left.column, WithinAbs(0.0, 1e-9));
+  camera.follow(Vector2(10.0, 0.0));
+  CHECK_THAT(camera.project(Vector2(10.0, 0.0), 1280, 720).column, WithinAbs(640.0, 1e-9));
+}
+
+TEST_CASE("a 2D scene draws background, circle, particles and strain-coloured springs", "[render]") {
+  const Scene2D scene;
+  Renderer<2> renderer(small_settings(320, 180));
+  Camera2D camera;  // centred on the origin, 2 lengths high
+  const double line_width = 5.0;  // [pixels]
+
+  renderer.begin_frame(camera);
+  renderer.draw_circles(scene.circle_centres, scene.circle_radius, colours::obstacle);
+  renderer.draw_springs(scene.x, scene.springs, line_width);
+  renderer.draw_particles(scene.x, scene.particle_radius, colours::particle);
+  const Image& image = renderer.end_frame();
+
+  REQUIRE(image.width() == 320);
+  REQUIRE(image.height() == 180);
+  CHECK(image.pixel(0, 0) == colours::background);
+  CHECK(image.pixel(319, 0) == colours::background);
+  CHECK(image.pixel(0, 179) == colours::background);
+  CHECK(image.pixel(319, 179) == colours::background);
+  CHECK(pixel_at(image, camera, Vector2(-1.2, 0.5)) == colours::obstacle);
+  for (Index i = 0; i < scene.x.rows(); ++i) {
+    CHECK(pixel_at(image, camera, Vector2(scene.x.row(i))) == colours::particle);
+  }
+  CHECK(pixel_at(image, camera, Vector2(-0.6, -0.5)) == colours::stretched);
+  CHECK(pixel_at(image, camera, Vector2(0.6, -0.5)) == colours::compressed);
+  // 0.1 lengths = 9 pixels off a 5 pixel line is background again.
+  CHECK(pixel_at(image, camera, Vector2(0.6, -0.4)) == colours::background);
+  CHECK(renderer.last_frame_milliseconds() > 0.0);
+}
+
+TEST_CASE("a spring at its rest length is light grey, and later draws cover earlier ones in 2D", "[render]") {
+  Renderer<2> renderer(small_settings(200, 200));
+  Camera2D camera;
+  Matrix<2> x(2, 2);
+  x << -0.8, 0.0, 0.8, 0.0;
+  const SpringList springs = SpringList::build(2, {Spring{0, 1, 1.6, 1.0, 0.0}});
+  Matrix<2> cover(1, 2);
+  cover << 0.4, 0.0;
+
+  renderer.begin_frame(camera);
+  renderer.draw_springs(x, springs, 4.0);
+  renderer.draw_circles(cover, Eigen::VectorXd::Constant(1, 0.1), colours::obstacle);
+  const Image& image = renderer.end_frame();
+  CHECK(pixel_at(image, camera, Vector2(-0.3, 0.0)) == colours::relaxed);
+  CHECK(pixel_at(image, camera, Vector2(0.4, 0.0)) == colours::obstacle);
+}
+
+TEST_CASE("segments are drawn in their colour", "[render]") {
+  Renderer<2> renderer(small_settings(200, 200));
+  Camera2D camera;
+  Matrix<2> starts(1, 2), ends(1, 2);
+  starts << -1.0, -0.9;
+  ends << 1.0, -0.9;
+  const Colour wall{10, 120, 40};
+  renderer.begin_frame(camera);
+  renderer.draw_segments(starts, ends, wall, 6.0);
+  const Image& image = renderer.end_frame();
+  CHECK(pixel_at(image, camera, Vector2(0.0, -0.9)) == wall);
+  CHECK(pixel_at(image, camera, Vector2(0.0, 0.0)) == colours::background);
+}
+
+TEST_CASE("3D spheres are Lambert-shaded and the nearer particle wins the depth test", "[render]") {
+  RendererSettings settings = small_settings(320, 240);
+  Renderer<3> renderer(settings);
+  Camera3D camera;
+  camera.eye = Vector3(0.0, 0.0, 5.0);
+  camera.target = Vector3::Zero();
+  camera.up = Vector3(0.0, 1.0, 0.0);
+  const Colour grey{200, 200, 200};
+  const Colour blue{0, 0, 255};
+  Matrix<3> big(1, 3), near(1, 3);
+  big << 0.0, 0.0, 0.0;
+  near << 0.6, 0.6, 1.5;
+
+  renderer.begin_frame(camera);
+  renderer.draw_particles(near, 0.2, blue);  // drawn first, yet in front
+  renderer.draw_particles(big, 1.0, grey);
+  const Image& image = renderer.end_frame();
+
+  // Lambert: brightness = ambient + (1 - ambient) max(0, n . l) with l the unit light direction.
+  // The camera looks down -z, so camera and world axes agree here.
+  const Eigen::Vector3d l = settings.light_direction.transpose().normalized();
+  const auto expected = [&](const Eigen::Vector3d& normal) {
+    return grey.red * (settings.ambient + (1.0 - settings.ambient) * std::max(0.0, normal.dot(l)));
+  };
+  const Vector3 centre(0.0, 0.0, 1.0);  // front of the sphere, normal (0, 0, 1)
+  const Vector3 limb(-0.9, 0.0, std::sqrt(1.0 - 0.81));
+  const Colour at_centre = pixel_at(image, camera, centre);
+  const Colour at_limb = pixel_at(image, camera, limb);
+  // Per-vertex (Gouraud) shading over a 24 x 16 mesh is within a few percent of per-pixel Lambert.
+  const double shading_tolerance = 12.0;  // [8-bit levels]
+  CHECK_THAT(at_centre.red, WithinAbs(expected(centre.transpose()), shading_tolerance));
+  CHECK_THAT(at_limb.red, WithinAbs(expected(limb.transpose()), shading_tolerance));
+  CHECK(at_centre.red > at_limb.red + 60);
+  CHECK(at_centre.red == at_centre.green);
+
+  const Colour at_near = pixel_at(image, camera, Vector3(0.6, 0.6, 1.7));
+  CHECK(at_near.blue > 100);
+  CHECK(at_near.red == 0);
+  CHECK(image.pixel(0, 0) == colours::background);
+}
+
+TEST_CASE("write_png then read_png gives back the same bytes", "[render][png]") {
+  const std::filesystem::path directory = fresh_directory("png");
+  Image image(37, 23);  // odd sizes: rows without padding
+  for (int row = 0; row < image.height(); ++row) {
+    for (int column = 0; column < image.width(); ++column) {
+      image.set_pixel(column, row, Colour{static_cast<std::uint8_t>(7 * column), static_cast<std::uint8_t>(11 * row),
+                                          static_cast<std::uint8_t>(column * row)});
+    }
+  }
+  for (int level : {0, 1, 9}) {
+    const std::string path = (directory / ("image_" + std::to_string(level) + ".png")).string();
+    write_png(path, image, level);
+    CHECK(read_png(path) == image);
+  }
+
+  Renderer<2> renderer(small_settings(160, 90));
+  const Scene2D scene;
+  renderer.begin_frame(Camera2D{});
+  renderer.draw_springs(scene.x, scene.springs, 3.0);
+  renderer.draw_particles(scene.x, scene.particle_radius, colours::particle);
+  const Image& frame = renderer.end_frame();
+  const std::string path = (directory / "frame.png").string();
+  write_png(path, frame);
+  const Image back = read_png(path);
+  REQUIRE(back.size_bytes() == frame.size_bytes());
+  CHECK(std::equal(back.data(), back.data() + back.size_bytes(), frame.data()));
+}
+
+TEST_CASE("PNG errors name the file", "[render][png]") {
+  const std::string missing = (fresh_directory("png_errors") / "no_such_folder" / "a.png").string();
+  CHECK_THROWS_WITH(write_png(missing, Image(4, 4)), Contains(missing));
+  CHECK_THROWS_WITH(read_png(missing), Contains(missing));
+  const std::string not_png = (fresh_directory("png_errors2") / "text.png").string();
+  std::FILE* file = std::fopen(not_png.c_str(), "w");
+  REQUIRE(file != nullptr);
+  std::fputs("not a PNG file", file);
+  std::fclose(file);
+  CHECK_THROWS_WITH(read_png(not_png), Contains(not_png));
+}
+
+TEST_CASE("FrameSink writes numbered frames on its worker and times them", "[render][sink]") {
+  const std::filesystem::path directory = fresh_directory("sink");
+  const int frames = 7;
+  std::vector<Image> images;
+  {
+    FrameSink sink(directory.string(), 2);  // a short queue, so push() has to wait sometimes
+    for (int k = 0; k < frames; ++k) {
+      images.emplace_back(64, 48, Colour{static_cast<std::uint8_t>(30 * k), 100, 200});
+      images.back().set_pixel(k, k, Colour{255, 255, 0});
+      sink.push(images.back(), 1.5);
+    }
+    sink.finish();
+    const FrameTimings timings = sink.timings();
+    CHECK(timings.frames == frames);
+    CHECK(timings.frames_written == frames);
+    CHECK_THAT(timings.draw_milliseconds, WithinAbs(1.5 * frames, 1e-12));
+    CHECK_THAT(timings.draw_per_frame(), WithinAbs(1.5, 1e-12));
+    CHECK(timings.encode_milliseconds > 0.0);
+    CHECK(timings.encode_per_frame() > 0.0);
+    CHECK_THROWS_AS(sink.push(images.front()), std::logic_error);
+  }
+  for (int k = 0; k < frames; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%06d.png", k);
+    REQUIRE(std::filesystem::exists(directory / name));
+    CHECK(read_png((directory / name).string()) == images[k]);
+  }
+  CHECK_FALSE(std::filesystem::exists(directory / "frame_000007.png"));
+}
+
+TEST_CASE("FrameSink rethrows a worker error on the caller's thread", "[render][sink]") {
+  const std::filesystem::path directory = fresh_directory("sink_error");
+  FrameSink sink(directory.string(), 1);
+  std::filesystem::remove_all(directory);  // every write now fails
+  const Image image(16, 16);
+  const auto push_and_finish = [&] {
+    for (int k = 0; k < 3; ++k) sink.push(image);
+    sink.finish();
+  };
+  CHECK_THROWS_WITH(push_and_finish(), Contains(directory.string()));
+}
+
+TEST_CASE("FrameClock takes frames at k speed / fps whatever the time step", "[render][clock]") {
+  struct Case {
+    double fps, speed, duration;  // [1/s playback], [time per second of playback], [time]
+    long long frames;             // t = 0 and every interval up to and including duration
+  };
+  for (const Case c : {Case{30.0, 1.0, 2.0, 61}, Case{30.0, 2.0, 2.0, 31}, Case{25.0, 0.5, 1.0, 51}}) {
+    for (double dt : {1e-3, 7e-4, 0.01, 1.0 / 30.0, 0.1}) {
+      FrameClock clock(c.fps, c.speed);
+      long long frames = 0;
+      const long long steps = static_cast<long long>(std::llround(c.duration / dt));
+      double t = 0.0;
+      for (long long n = 0; n <= steps; ++n) {
+        frames += clock.due_frames(t);
+        t += dt;  // accumulated, as a simulation does, so t drifts by rounding
+      }
+      INFO("fps " << c.fps << ", speed " << c.speed << ", dt " << dt);
+      // With dt not dividing the duration the last step may fall just short of it.
+      const bool exact = std::abs(steps * dt - c.duration) < 1e-9;
+      if (exact) {
+        CHECK(frames == c.frames);
+      } else {
+        CHECK(std::abs(frames - c.frames) <= 1);
+      }
+      CHECK(clock.next_frame() == frames);
+    }
+  }
+  FrameClock clock(10.0, 1.0);
+  CHECK(clock.due(0.0));
+  CHECK_FALSE(clock.due(0.05));
+  CHECK(clock.due(0.1));
+  CHECK_THAT(clock.next_time(), WithinAbs(0.2, 1e-12));
+  CHECK_THROWS_AS(FrameClock(0.0, 1.0), std::invalid_argument);
+}
