@@ -2,11 +2,12 @@
 // and both diagonals) resting over a row of 16 obstacle circles, at 1280 x 720 with the default
 // supersampling, written as PNGs through FrameSink.
 //
-// Usage: render_benchmark [RESULTS.csv] [FRAMES_DIR]
+// Usage: render_benchmark [RESULTS.csv] [FRAMES_DIR] [SUPERSAMPLE]
 //   prints draw ms/frame (begin_frame .. end_frame on this thread), encode ms/frame (PNG on the
 //   worker thread), wait ms/frame (push blocked on a full queue) and wall ms/frame, and appends
 //   the same as one CSV row to RESULTS.csv if given. Frames go to FRAMES_DIR (default
-//   render_benchmark_frames in the current folder).
+//   render_benchmark_frames in the current folder). SUPERSAMPLE (1 to 4) overrides the renderer's
+//   default of 2.
 
 #include <springs/render.hpp>
 
@@ -71,7 +72,9 @@ int main(int argc, char** argv) {
     Matrix<2> circles(16, 2);
     for (int c = 0; c < 16; ++c) circles.row(c) << (c - 7.5) * 0.65, 0.2;
 
-    Renderer<2> renderer;
+    RendererSettings settings;
+    if (argc > 3) settings.supersample = std::stoi(argv[3]);
+    Renderer<2> renderer(settings);
     Camera2D camera;
     camera.fit(Vector2(-6.0, -0.5), Vector2(6.0, 5.0), 0.3, renderer.aspect());
 
