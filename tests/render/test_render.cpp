@@ -299,3 +299,22 @@ TEST_CASE("FrameClock takes frames at k speed / fps whatever the time step", "[r
   CHECK_THAT(clock.next_time(), WithinAbs(0.2, 1e-12));
   CHECK_THROWS_AS(FrameClock(0.0, 1.0), std::invalid_argument);
 }
+
+TEST_CASE("two renderers alternate frames, and a moved context keeps its buffer", "[render]") {
+  RendererSettings settings = small_settings(64, 64);
+  settings.background = Colour{0, 0, 0};
+  Renderer<2> dark(settings);
+  settings.background = Colour{255, 255, 255};
+  Renderer<2> light(settings);
+  Camera2D camera;
+  for (int k = 0; k < 2; ++k) {
+    dark.begin_frame(camera);
+    light.begin_frame(camera);  // takes the current context away from `dark` mid-frame
+    CHECK(light.end_frame().pixel(10, 10) == Colour({255, 255, 255}));
+    dark.begin_frame(camera);
+    CHECK(dark.end_frame().pixel(10, 10) == Colour({0, 0, 0}));
+  }
+  Renderer<2> moved(std::move(dark));
+  moved.begin_frame(camera);
+  CHECK(moved.end_frame().pixel(63, 63) == Colour({0, 0, 0}));
+}
