@@ -3,9 +3,11 @@
 // supersampling, written as PNGs through FrameSink.
 //
 // Usage: render_benchmark [RESULTS.csv] [FRAMES_DIR] [SUPERSAMPLE]
-//   prints draw ms/frame (begin_frame .. end_frame on this thread), encode ms/frame (PNG on the
-//   worker thread), wait ms/frame (push blocked on a full queue) and wall ms/frame, and appends
-//   the same as one CSV row to RESULTS.csv if given. Frames go to FRAMES_DIR (default
+//   prints draw ms/frame with nothing else running (a first pass without writing), then for the
+//   pass through FrameSink draw ms/frame (begin_frame .. end_frame on this thread, now sharing the
+//   cores with the encoder), encode ms/frame (PNG on the worker thread), wait ms/frame (push
+//   blocked on a full queue) and wall ms/frame, and appends the same as one CSV row to RESULTS.csv
+//   if given. Frames go to FRAMES_DIR (default
 //   render_benchmark_frames in the current folder). SUPERSAMPLE (1 to 4) overrides the renderer's
 //   default of 2.
 
@@ -78,15 +80,27 @@ int main(int argc, char** argv) {
     Camera2D camera;
     camera.fit(Vector2(-6.0, -0.5), Vector2(6.0, 5.0), 0.3, renderer.aspect());
 
-    const auto wall_start = std::chrono::steady_clock::now();
-    FrameSink sink(frames_dir);
-    for (int k = 0; k < frame_count; ++k) {
+    const auto draw_frame = [&](int k) -> const Image& {
       lattice_positions(k, x);
       renderer.begin_frame(camera);
       renderer.draw_circles(circles, circle_radius, colours::obstacle);
       renderer.draw_springs(x, springs, spring_width);
       renderer.draw_particles(x, particle_radius, colours::particle);
-      sink.push(renderer.end_frame(), renderer.last_frame_milliseconds());
+      return renderer.end_frame();
+    };
+
+    double draw_alone = 0.0;  // [milliseconds]
+    for (int k = 0; k < frame_count; ++k) {
+      draw_frame(k);
+      draw_alone += renderer.last_frame_milliseconds();
+    }
+    draw_alone /= frame_count;
+
+    const auto wall_start = std::chrono::steady_clock::now();
+    FrameSink sink(frames_dir);
+    for (int k = 0; k < frame_count; ++k) {
+      const Image& image = draw_frame(k);
+      sink.push(image, renderer.last_frame_milliseconds());
     }
     sink.finish();
     const double wall =
@@ -96,7 +110,8 @@ int main(int argc, char** argv) {
     std::printf("render_benchmark: %lld frames %dx%d supersample %d, %d particles, %lld springs, 16 circles\n",
                 t.frames, renderer.width(), renderer.height(), renderer.settings().supersample, columns * rows,
                 static_cast<long long>(springs.size()));
-    std::printf("  draw   %.2f ms/frame (render thread)\n", t.draw_per_frame());
+    std::printf("  draw   %.2f ms/frame alone (no encoder running)\n", draw_alone);
+    std::printf("  draw   %.2f ms/frame (render thread, encoder running)\n", t.draw_per_frame());
     std::printf("  encode %.2f ms/frame (PNG worker)\n", t.encode_per_frame());
     std::printf("  wait   %.2f ms/frame (push blocked on a full queue)\n", t.wait_milliseconds / t.frames);
     std::printf("  wall   %.2f ms/frame\n", wall / t.frames);
@@ -104,10 +119,10 @@ int main(int argc, char** argv) {
       const bool new_file = !std::filesystem::exists(csv_path);
       std::ofstream csv(csv_path, std::ios::app);
       if (!csv) throw std::runtime_error("cannot open '" + csv_path + "' for writing");
-      if (new_file) csv << "frames,width,height,supersample,draw_ms_per_frame,encode_ms_per_frame,"
+      if (new_file) csv << "frames,width,height,supersample,draw_alone_ms_per_frame,draw_ms_per_frame,encode_ms_per_frame,"
                            "wait_ms_per_frame,wall_ms_per_frame\n";
       csv << t.frames << ',' << renderer.width() << ',' << renderer.height() << ','
-          << renderer.settings().supersample << ',' << t.draw_per_frame() << ',' << t.encode_per_frame() << ','
+          << renderer.settings().supersample << ',' << draw_alone << ',' << t.draw_per_frame() << ',' << t.encode_per_frame() << ','
           << t.wait_milliseconds / t.frames << ',' << wall / t.frames << '\n';
     }
     return 0;
