@@ -7,9 +7,8 @@
 //   pass through FrameSink draw ms/frame (begin_frame .. end_frame on this thread, now sharing the
 //   cores with the encoder), encode ms/frame (PNG on the worker thread), wait ms/frame (push
 //   blocked on a full queue) and wall ms/frame, and appends the same as one CSV row to RESULTS.csv
-//   if given. Frames go to FRAMES_DIR (default
-//   render_benchmark_frames in the current folder). SUPERSAMPLE (1 to 4) overrides the renderer's
-//   default of 2.
+//   if given. Frames go to FRAMES_DIR (default render_benchmark_frames in the current folder).
+//   SUPERSAMPLE (1 to 4) overrides the renderer's default of 2.
 
 #include <springs/render.hpp>
 
@@ -119,10 +118,12 @@ int main(int argc, char** argv) {
       const bool new_file = !std::filesystem::exists(csv_path);
       std::ofstream csv(csv_path, std::ios::app);
       if (!csv) throw std::runtime_error("cannot open '" + csv_path + "' for writing");
-      if (new_file) csv << "frames,width,height,supersample,draw_alone_ms_per_frame,draw_ms_per_frame,encode_ms_per_frame,"
-                           "wait_ms_per_frame,wall_ms_per_frame\n";
-      csv << t.frames << ',' << renderer.width() << ',' << renderer.height() << ','
-          << renderer.settings().supersample << ',' << draw_alone << ',' << t.draw_per_frame() << ',' << t.encode_per_frame() << ','
+      if (new_file) {
+        csv << "frames,width,height,supersample,draw_alone_ms_per_frame,draw_ms_per_frame,encode_ms_per_frame,"
+               "wait_ms_per_frame,wall_ms_per_frame\n";
+      }
+      csv << t.frames << ',' << renderer.width() << ',' << renderer.height() << ',' << renderer.settings().supersample
+          << ',' << draw_alone << ',' << t.draw_per_frame() << ',' << t.encode_per_frame() << ','
           << t.wait_milliseconds / t.frames << ',' << wall / t.frames << '\n';
     }
     return 0;
