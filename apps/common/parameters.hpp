@@ -49,7 +49,8 @@ struct Range {
   }
   std::string text() const {
     std::ostringstream s;
-    s << (open_min ? "(" : "[") << io::format_number(min) << ", " << io::format_number(max) << (open_max ? ")" : "]");
+    s << (open_min || std::isinf(min) ? "(" : "[") << io::format_number(min) << ", " << io::format_number(max)
+      << (open_max || std::isinf(max) ? ")" : "]");
     return s.str();
   }
 };
@@ -76,7 +77,7 @@ class Parameters {
 
   /// A real-valued parameter with unit and allowed range. `default_text` replaces the default
   /// shown in --help when the default depends on other options.
-  void add(const std::string& name, double& target, const std::string& unit, const std::string& help, Range range,
+  void add(const std::string& name, double& target, const std::string& help, const std::string& unit, Range range,
            const std::string& default_text = "") {
     const std::string shown = default_text.empty() ? io::format_number(target) : default_text;
     auto* opt = app_.add_option("--" + name, target, describe(help, unit, shown, range.text()));
@@ -84,7 +85,7 @@ class Parameters {
   }
 
   /// An integer parameter (counts, sizes).
-  void add(const std::string& name, long& target, const std::string& unit, const std::string& help, Range range) {
+  void add(const std::string& name, long& target, const std::string& help, const std::string& unit, Range range) {
     auto* opt = app_.add_option("--" + name, target, describe(help, unit, std::to_string(target), range.text()));
     entries_.push_back(Entry{name, unit, &target, range, {}, opt});
   }
