@@ -75,11 +75,13 @@ RunResult simulate(const scenes::TwoBodyDefinition& body, IntegratorKind kind, d
     rs.sample_every = every;
     rs.stability_limit = est.leapfrog_dt;
     const EnergyGuard guard(model.energies(model.system.v), dt, est.leapfrog_dt);
-    return run_synchronized(model, integrator, rs, [&](long n, double t, const Matrix2& v) {
+    const RunResult r = run_synchronized(model, integrator, rs, [&](long n, double t, const Matrix2& v) {
       guard.check(n, t, model.energies(v));
       sample(t, model, v);
       return true;
     });
+    if (r.status == RunStatus::interrupted) throw app::Interrupted{};
+    return r;
   });
 }
 
@@ -413,14 +415,18 @@ int main(int argc, char** argv) {
       if (all || d.part == "b") results["b"] = part_b(d, kind, out);
       if (all || d.part == "c") results["c"] = part_c(d, kind, out);
       if (all || d.part == "d") results["d"] = part_d(d, kind, out);
-      summary["status"] = interrupt_requested() ? "interrupted" : "completed";
+      summary["status"] = "completed";
     } catch (const SimulationError& e) {
       app::record_failure(summary, e);
+      summary.save((out / "summary.json").string());
+      throw;
+    } catch (const app::Interrupted&) {
+      summary["status"] = "interrupted";
       summary.save((out / "summary.json").string());
       throw;
     }
     summary.save((out / "summary.json").string());
     std::cout << "wrote " << (out / "summary.json").string() << "\n";
-    return interrupt_requested() ? app::exit_interrupted : app::exit_ok;
+    return app::exit_ok;
   });
 }

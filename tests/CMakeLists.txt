@@ -6,6 +6,7 @@ file(GLOB springs_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tes
 add_executable(springs_tests main.cpp ${springs_test_sources})
 target_link_libraries(springs_tests PRIVATE springs::springs Catch2::Catch2)
 target_compile_options(springs_tests PRIVATE -Wall -Wextra)
+target_compile_definitions(springs_tests PRIVATE SPRINGS_PROJECT_VERSION="${PROJECT_VERSION}")
 catch_discover_tests(springs_tests)
 
 # Every public header compiles on its own.

@@ -21,11 +21,17 @@ namespace springs::app {
 /// 3 the simulation blew up (output up to that point kept), 130 interrupted by Ctrl-C.
 enum ExitCode : int { exit_ok = 0, exit_failure = 1, exit_usage = 2, exit_blow_up = 3, exit_interrupted = 130 };
 
+/// Thrown by an app when Ctrl-C ended a run, to skip the work after it; run_main reports it.
+struct Interrupted {};
+
 /// Runs an app's body, turning exceptions into a one-line message on stderr and an exit code.
 inline int run_main(const std::string& name, const std::function<int()>& body) {
   try {
     install_interrupt_handler();
     return body();
+  } catch (const Interrupted&) {
+    std::cerr << name << ": interrupted; the output written so far is complete\n";
+    return exit_interrupted;
   } catch (const UsageError& e) {
     std::cerr << name << ": error: " << e.what() << "\n";
     return exit_usage;
