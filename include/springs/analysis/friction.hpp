@@ -1,0 +1,162 @@
+#pragma once
+/// \file friction.hpp
+/// The friction coefficient from the centre-of-mass velocity (exercise 3e), and the straight-line
+/// least-squares fit with its uncertainties that it and the velocity sweep rest on.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace springs::analysis {
+
+/// y = intercept + slope x fitted by ordinary least squares.
+struct LinearFit {
+  long points = 0;               ///< samples used; the other fields are 0 with fewer than 3
+  double intercept = 0.0;        ///< [unit of y]
+  double slope = 0.0;            ///< [unit of y / unit of x]
+  double intercept_error = 0.0;  ///< standard error of the intercept, independent residuals
+  double slope_error = 0.0;      ///< standard error of the slope, independent residuals
+  double residual_sd = 0.0;      ///< s = sqrt(SSR/(n-2)) [unit of y]
+  double r_squared = 0.0;        ///< 1 - SSR/SST [1]; 1 when y is constant and fitted exactly
+  double lag1_autocorrelation = 0.0;  ///< rho_1 of consecutive residuals [1]
+  /// The slope error for residuals correlated from one sample to the next (AR(1) model):
+  /// slope_error sqrt((1 + rho_1)/(1 - rho_1)) for rho_1 > 0, else slope_error. Closely spaced
+  /// samples of a vibrating object are far from independent, so this is the honest error.
+  double slope_error_correlated = 0.0;
+};
+
+/// Least squares on n points:
+///   slope = Sxy/Sxx,  intercept = ybar - slope xbar,  s^2 = SSR/(n-2),
+///   se(slope) = s/sqrt(Sxx),  se(intercept) = s sqrt(1/n + xbar^2/Sxx),  R^2 = 1 - SSR/Syy,
+/// with Sxx = sum (x - xbar)^2, Sxy = sum (x - xbar)(y - ybar), Syy = sum (y - ybar)^2.
+inline LinearFit fit_line(const double* x, const double* y, std::size_t n) {
+  LinearFit f;
+  if (n < 3) return f;
+  double xbar = 0.0, ybar = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    xbar += x[i];
+    ybar += y[i];
+  }
+  xbar /= static_cast<double>(n);
+  ybar /= static_cast<double>(n);
+  double sxx = 0.0, sxy = 0.0, syy = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = x[i] - xbar, dy = y[i] - ybar;
+    sxx += dx * dx;
+    sxy += dx * dy;
+    syy += dy * dy;
+  }
+  if (!(sxx > 0.0)) return f;  // all x equal: no slope
+  f.points = static_cast<long>(n);
+  f.slope = sxy / sxx;
+  f.intercept = ybar - f.slope * xbar;
+  double ssr = 0.0, lag = 0.0, previous = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double e = y[i] - f.intercept - f.slope * x[i];
+    ssr += e * e;
+    if (i > 0) lag += e * previous;
+    previous = e;
+  }
+  const double s2 = ssr / static_cast<double>(n - 2);
+  f.residual_sd = std::sqrt(s2);
+  f.slope_error = std::sqrt(s2 / sxx);
+  f.intercept_error = std::sqrt(s2 * (1.0 / static_cast<double>(n) + xbar * xbar / sxx));
+  f.r_squared = syy > 0.0 ? 1.0 - ssr / syy : 1.0;
+  f.lag1_autocorrelation = ssr > 0.0 ? lag / ssr : 0.0;
+  const double rho = std::min(f.lag1_autocorrelation, 0.999);  // cap: rho -> 1 means no information
+  f.slope_error_correlated = rho > 0.0 ? f.slope_error * std::sqrt((1.0 + rho) / (1.0 - rho)) : f.slope_error;
+  return f;
+}
+
+inline LinearFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
+  return fit_line(x.data(), y.data(), std::min(x.size(), y.size()));
+}
+
+/// The 97.5 % quantile of Student's t distribution with `dof` degrees of freedom, so that
+/// estimate +- t se is a 95 % confidence interval. Tabulated for dof <= 30; above, the
+/// Cornish-Fisher expansion in 1/dof around z = 1.959964 (error < 1e-4 at dof = 31).
+inline double student_t_975(long dof) {
+  static const double table[30] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+                                   2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
+                                   2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
+  if (dof < 1) return 0.0;
+  if (dof <= 30) return table[dof - 1];
+  const double z = 1.959964, n = static_cast<double>(dof);
+  const double z3 = z * z * z, z5 = z3 * z * z, z7 = z5 * z * z;
+  return z + (z3 + z) / (4 * n) + (5 * z5 + 16 * z3 + 3 * z) / (96 * n * n) +
+         (3 * z7 + 19 * z5 + 17 * z3 - 15 * z) / (384 * n * n * n);
+}
+
+/// A slope with its 95 % confidence interval: slope +- t_{0.975, n-2} se(slope).
+struct SlopeInterval {
+  double slope = 0.0;
+  double low = 0.0;
+  double high = 0.0;
+  bool excludes_zero() const { return low > 0.0 || high < 0.0; }
+};
+
+inline SlopeInterval slope_interval_95(const LinearFit& f) {
+  const double half = student_t_975(f.points - 2) * f.slope_error;
+  return {f.slope, f.slope - half, f.slope + half};
+}
+
+/// When a friction fit is trusted.
+struct FrictionCriteria {
+  long min_points = 20;            ///< fewer samples in the sliding phase: too short
+  double min_duration = 0.5;       ///< a shorter sliding phase is too short [time]
+  double min_r_squared = 0.9;      ///< below: vx_cm(t) is not a straight line
+  double max_relative_error = 0.2; ///< mu_error/|mu| above this: too uncertain
+};
+
+/// Coulomb friction from the centre-of-mass velocity (exercise 3e). A constant friction force
+/// mu N = mu M g decelerates the centre of mass uniformly, so over the sliding phase
+///   vx_cm(t) = v_start + a t,   a = -mu g   =>   mu = -a/g,   se(mu) = se(a)/g,
+/// with a from fit_line and se(a) its correlated-residual error. A straight line with R^2 near 1
+/// answers "does vx_cm decrease linearly?" with yes, and says the friction force does not depend
+/// on the speed (dry, Coulomb friction).
+struct FrictionFit {
+  LinearFit fit;             ///< vx_cm against t over the sliding phase
+  double g = 0.0;            ///< gravitational acceleration used [length/time^2]
+  double mu = 0.0;           ///< -slope/g [1]
+  double mu_error = 0.0;     ///< slope_error_correlated/g [1]
+  double t_begin = 0.0;      ///< first sample of the sliding phase [time]
+  double t_end = 0.0;        ///< last sample [time]
+  bool trusted = false;      ///< every FrictionCriteria holds
+  std::string verdict;       ///< "ok" or why mu is not to be trusted
+};
+
+/// Fits vx_cm(t) over the samples with t >= t_begin (the sliding phase: from the first contact to
+/// the end of the run) and judges the fit by `criteria`.
+inline FrictionFit estimate_friction(const std::vector<double>& t, const std::vector<double>& vx, double g,
+                                     double t_begin, const FrictionCriteria& criteria = {}) {
+  FrictionFit r;
+  r.g = g;
+  const std::size_t n = std::min(t.size(), vx.size());
+  const std::size_t first = static_cast<std::size_t>(std::lower_bound(t.begin(), t.begin() + n, t_begin) - t.begin());
+  if (first < n) {
+    r.fit = fit_line(t.data() + first, vx.data() + first, n - first);
+    r.t_begin = t[first];
+    r.t_end = t[n - 1];
+  }
+  if (r.fit.points > 0 && g > 0.0) {
+    r.mu = -r.fit.slope / g;
+    r.mu_error = r.fit.slope_error_correlated / g;
+  }
+  if (r.fit.points < criteria.min_points) {
+    r.verdict = "too few samples in the sliding phase (" + std::to_string(r.fit.points) + ")";
+  } else if (r.t_end - r.t_begin < criteria.min_duration) {
+    r.verdict = "sliding phase too short; lengthen the surface with --circles";
+  } else if (r.fit.r_squared < criteria.min_r_squared) {
+    r.verdict = "vx_cm(t) is not close to a straight line (R^2 below " + std::to_string(criteria.min_r_squared) + ")";
+  } else if (!(r.mu_error <= criteria.max_relative_error * std::abs(r.mu))) {
+    r.verdict = "mu too uncertain (error above " + std::to_string(criteria.max_relative_error * 100) + " % of mu)";
+  } else {
+    r.trusted = true;
+    r.verdict = "ok";
+  }
+  return r;
+}
+
+}  // namespace springs::analysis

@@ -1,0 +1,174 @@
+#pragma once
+/// \file circle_surface.hpp
+/// CircleSurface: the rough surface of exercises 3 and 4, a row of rigid circles along x
+/// (figure 7), with the elastic reflection of sections 3.9.4-3.9.5.
+
+#include <springs/particle_system.hpp>
+#include <springs/random.hpp>
+#include <springs/types.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace springs {
+
+/// How to lay out the circles. Defaults are exercise 3's: 16 circles of radius R = L, centres
+/// about R apart with gaps R (1 + 0.1 N(0,1)), all at one height.
+struct CircleSurfaceDefinition {
+  long count = 16;          ///< C, number of circles, >= 1
+  double radius = 1.0;      ///< R [length]
+  double pitch = 1.0;       ///< mean distance between neighbouring centres, in units of R [1]
+  double noise = 0.1;       ///< standard deviation of each gap, in units of R [1] (0: regular)
+  double height = 0.0;      ///< y of every centre [length]
+  double first_x = 0.0;     ///< x of the first centre [length]
+  std::uint64_t seed = 1;   ///< seed of the gaps (springs::Random: the same numbers on every platform)
+};
+
+/// C rigid circles of radius R with centres (centre_x[k], centre_y), centre_x sorted. In 3D the
+/// circles are cylinders along z: only the x and y components take part in a contact.
+///
+/// Contact (sections 3.9.4-3.9.5): a particle at x_a with dr = x_a - c, |dr| < R is inside.
+/// With the normal n = dr/|dr|:
+///   v_new = v - 2 (v . n) n        if v . n < 0 (moving inward; speed unchanged),
+///   x_new = x_a + 2 (R - |dr|) n   (mirrored out: as far outside as it was inside),
+/// so a collision that happened between two steps is undone. A particle already moving outward
+/// keeps its velocity and is only moved out. Where two circles overlap the mirrored particle can
+/// land inside the neighbour; up to max_passes deepest-first passes resolve that, and a particle
+/// still inside after them is lifted straight up onto the top of the union of the circles. So
+/// after apply() no particle is inside a circle.
+///
+/// With leap-frog the velocity changed is V^{n+1/2} (system.v between the drift and the next
+/// kick); the position is X^{n+1}.
+///
+/// The circles near a particle are found by binary search on centre_x for |c_x - x| < R:
+/// O(log C) plus the few candidates. The collider counts the reflections and sums the impulse
+/// it gives, J = sum m (v_new - v), without allocating.
+struct CircleSurface {
+  static constexpr int max_passes = 4;
+
+  std::vector<double> centre_x;  ///< x of each centre, ascending [length]
+  double centre_y = 0.0;         ///< y of every centre [length]
+  double radius = 1.0;           ///< R [length]
+
+  long contacts = 0;                      ///< reflections since the last reset_counters()
+  Vector2 impulse = Vector2::Zero();      ///< J = sum m delta v since the last reset [mass length/time]
+
+  void reset_counters() {
+    contacts = 0;
+    impulse.setZero();
+  }
+
+  Index size() const { return static_cast<Index>(centre_x.size()); }
+  double first_x() const { return centre_x.front(); }
+  double last_x() const { return centre_x.back(); }
+  /// y of the circle tops, the highest points of the surface [length].
+  double top() const { return centre_y + radius; }
+
+  /// The circles whose centre is within R of x along x, as [begin, end) into centre_x.
+  std::pair<Index, Index> candidates(double x) const {
+    const auto lo = std::lower_bound(centre_x.begin(), centre_x.end(), x - radius);
+    const auto hi = std::upper_bound(lo, centre_x.end(), x + radius);
+    return {static_cast<Index>(lo - centre_x.begin()), static_cast<Index>(hi - centre_x.begin())};
+  }
+
+  /// The circle that (x, y) is deepest inside (smallest distance to the centre, < R), or -1.
+  Index deepest_circle(double x, double y) const {
+    const auto [begin, end] = candidates(x);
+    const double dy = y - centre_y;
+    double best = radius * radius;
+    Index found = -1;
+    for (Index k = begin; k < end; ++k) {
+      const double dx = x - centre_x[static_cast<std::size_t>(k)];
+      const double d2 = dx * dx + dy * dy;
+      if (d2 < best) {
+        best = d2;
+        found = k;
+      }
+    }
+    return found;
+  }
+
+  bool is_inside(double x, double y) const { return deepest_circle(x, y) >= 0; }
+
+  template <int Dim>
+  void apply(ParticleSystem<Dim>& s, double /*dt*/) {
+    const double top_y = top();
+    for (Index i = 0; i < s.size(); ++i) {
+      if (s.is_fixed(i) || s.x(i, 1) >= top_y) continue;  // above every circle: no contact possible
+      bool inside = false;
+      for (int pass = 0; pass < max_passes; ++pass) {
+        const Index k = deepest_circle(s.x(i, 0), s.x(i, 1));
+        inside = k >= 0;
+        if (!inside) break;
+        resolve(s, i, k);
+      }
+      if (inside && is_inside(s.x(i, 0), s.x(i, 1))) lift_onto_surface(s, i);
+    }
+  }
+
+ private:
+  template <int Dim>
+  void resolve(ParticleSystem<Dim>& s, Index i, Index k) {
+    const double dx = s.x(i, 0) - centre_x[static_cast<std::size_t>(k)];
+    const double dy = s.x(i, 1) - centre_y;
+    const double dr = std::sqrt(dx * dx + dy * dy);
+    // At the centre itself the normal is undefined: push straight up.
+    const double nx = dr > 0.0 ? dx / dr : 0.0;
+    const double ny = dr > 0.0 ? dy / dr : 1.0;
+    const double vn = s.v(i, 0) * nx + s.v(i, 1) * ny;
+    if (vn < 0.0) {
+      s.v(i, 0) -= 2.0 * vn * nx;
+      s.v(i, 1) -= 2.0 * vn * ny;
+      impulse[0] -= 2.0 * s.mass[i] * vn * nx;
+      impulse[1] -= 2.0 * s.mass[i] * vn * ny;
+      ++contacts;
+    }
+    const double push = 2.0 * (radius - dr);
+    s.x(i, 0) += push * nx;
+    s.x(i, 1) += push * ny;
+  }
+
+  /// Moves particle i up to y = max_k (c_y + sqrt(R^2 - (x - c_k)^2)) over the circles within R
+  /// of x, plus a margin of 1e-9 R so that rounding does not leave it a hair inside.
+  template <int Dim>
+  void lift_onto_surface(ParticleSystem<Dim>& s, Index i) const {
+    const double x = s.x(i, 0);
+    const auto [begin, end] = candidates(x);
+    double y = s.x(i, 1);
+    for (Index k = begin; k < end; ++k) {
+      const double dx = x - centre_x[static_cast<std::size_t>(k)];
+      y = std::max(y, centre_y + std::sqrt(std::max(0.0, radius * radius - dx * dx)));
+    }
+    s.x(i, 1) = y + 1e-9 * radius;
+  }
+};
+
+/// Lays out the circles: c_0 = first_x, c_{k+1} = c_k + R (pitch + noise N(0,1)); the centres
+/// are then sorted (a gap below zero, possible only at very large noise, reorders them).
+inline CircleSurface make_circle_surface(const CircleSurfaceDefinition& d) {
+  if (d.count < 1) throw std::invalid_argument("circle surface: need at least one circle, got " + std::to_string(d.count));
+  if (!(d.radius > 0.0) || !std::isfinite(d.radius)) {
+    throw std::invalid_argument("circle surface: radius must be > 0 and finite, got " + std::to_string(d.radius));
+  }
+  if (!(d.pitch >= 0.0) || !(d.noise >= 0.0)) {
+    throw std::invalid_argument("circle surface: pitch and noise must be >= 0");
+  }
+  CircleSurface surface;
+  surface.radius = d.radius;
+  surface.centre_y = d.height;
+  surface.centre_x.resize(static_cast<std::size_t>(d.count));
+  Random random(d.seed);
+  double x = d.first_x;
+  for (std::size_t k = 0; k < surface.centre_x.size(); ++k) {
+    surface.centre_x[k] = x;
+    x += d.radius * (d.pitch + d.noise * random.normal());
+  }
+  std::sort(surface.centre_x.begin(), surface.centre_x.end());
+  return surface;
+}
+
+}  // namespace springs
