@@ -120,6 +120,8 @@ struct SlideOutcome {
   double internal_initial = 0.0, internal_final = 0.0;            ///< internal kinetic energy [energy]
   double translational_initial = 0.0, translational_final = 0.0;  ///< 1/2 M V_cm^2 [energy]
   double max_energy_drift = 0.0;    ///< max |E_tot(t) - E_tot(0)| over the samples [energy]
+  double angle_final = 0.0;         ///< rotation of the bottom edge since t = 0, unwrapped, ccw [rad]
+  double angle_max = 0.0;           ///< largest |rotation| reached [rad]; above pi/2 it tumbled
   double wall_seconds = 0.0;        ///< run time of the simulation and its analysis [s]
 };
 
@@ -127,7 +129,7 @@ inline const std::vector<std::string>& slide_csv_columns() {
   static const std::vector<std::string> columns = {
       "t [time]",        "E_k [energy]",          "E_p [energy]",          "E_spring [energy]",
       "E_tot [energy]",  "E_internal [energy]",   "x_cm [length]",         "y_cm [length]",
-      "vx_cm [length/time]", "vy_cm [length/time]", "contacts [1]"};
+      "vx_cm [length/time]", "vy_cm [length/time]", "contacts [1]", "angle [rad]"};
   return columns;
 }
 
@@ -154,7 +156,16 @@ inline SlideOutcome run_slide(const scenes::SlidingObjectDefinition& d, const Sl
   const std::size_t capacity = static_cast<std::size_t>(std::min(user_steps + 1, 1L << 24));
   t_series.reserve(capacity);
   vx_series.reserve(capacity);
-  double row[11];
+  double row[12];
+  // The object's orientation: the angle of its bottom edge (particle 0 to particle Nc-1, or to
+  // particle Nc in a single column), unwrapped from sample to sample.
+  const Index edge_end = d.cols > 1 ? d.cols - 1 : (d.rows > 1 ? d.cols : 0);
+  auto edge_angle = [&] {
+    const Vector2 e = model.system.x.row(edge_end) - model.system.x.row(0);
+    return edge_end > 0 ? std::atan2(e[1], e[0]) : 0.0;
+  };
+  double previous_angle = edge_angle();
+  double angle = 0.0;
   bool moving = false;
   scenes::SlideState state = scenes::SlideState::sliding;
   LeapFrog integrator;
@@ -166,6 +177,11 @@ inline SlideOutcome run_slide(const scenes::SlidingObjectDefinition& d, const Sl
       t_series.push_back(t);
       vx_series.push_back(vcm[0]);
     }
+    const double a = edge_angle();
+    angle += std::remainder(a - previous_angle, 2.0 * 3.14159265358979323846);
+    previous_angle = a;
+    out.angle_final = angle;
+    out.angle_max = std::max(out.angle_max, std::abs(angle));
     const Energies e = model.energies(v);
     if (step == 0) {
       out.initial = e;
@@ -193,7 +209,8 @@ inline SlideOutcome run_slide(const scenes::SlidingObjectDefinition& d, const Sl
       row[8] = vcm[0];
       row[9] = vcm[1];
       row[10] = static_cast<double>(surface.contacts);
-      csv->row(row, 11);
+      row[11] = angle;
+      csv->row(row, 12);
     }
     return state == scenes::SlideState::sliding;
   });
@@ -256,6 +273,9 @@ inline io::Json slide_json(const SlideOutcome& o, const scenes::SlidingObjectDef
   j["friction"] = friction_json(o.friction);
   j["mu_from_impulse"] = o.mu_from_impulse;
   j["contacts"] = o.contacts;
+  j["rotation_final"] = o.angle_final;
+  j["rotation_max"] = o.angle_max;
+  j["tumbled"] = o.angle_max > 0.5 * 3.14159265358979323846;
   j["impulse"] = std::vector<double>{o.impulse[0], o.impulse[1]};
   io::Json en = io::Json::object();
   en["initial"] = energies_json(o.initial, o.internal_initial, o.translational_initial);
@@ -277,7 +297,9 @@ inline std::string slide_report(const SlideOutcome& o, const scenes::SlidingObje
   s << "stability: omega_max = " << o.step.estimate.omega_max << "/time, damping rate "
     << o.step.estimate.damping_rate << "/time, leap-frog limit dt < " << o.step.estimate.leapfrog_dt << "; dt = "
     << o.step.dt_used * static_cast<double>(o.step.substeps) << " in " << o.step.substeps << " substep(s)\n";
-  s << "end: " << o.end << " at t = " << o.run.time << " (" << o.contacts << " contacts)\n";
+  s << "end: " << o.end << " at t = " << o.run.time << " (" << o.contacts << " contacts); rotation "
+    << o.angle_final << " rad, largest " << o.angle_max << " rad"
+    << (o.angle_max > 0.5 * 3.14159265358979323846 ? " (it tumbled)" : "") << "\n";
   const auto& f = o.friction;
   s << "friction: mu = " << f.mu << " +- " << f.mu_error << " (fit of vx_cm(t) over t in [" << f.t_begin << ", "
     << f.t_end << "], " << f.fit.points << " points, R^2 = " << f.fit.r_squared << "; "

@@ -1,0 +1,134 @@
+/// ex4_macro: exercise 4 (section 3.4), a macroscopic 2D object: the ex3 lattice with damped
+/// springs standing for many atoms each.
+///   a) kd = 5, dt = 0.01, v0 = 5: energies, centre-of-mass velocity, mu at v = 5;
+///   b) m = 1, g = 10, ks = 1000, kd = 50, L = 1, R = 0.75 L, v0 = 10, dt = 0.005 (at the
+///      leap-frog stability limit of the damped springs: split into substeps, or refused);
+///   c) dropped from a height with spin, so that it can tumble.
+
+#include "common/app.hpp"
+#include "common/sliding.hpp"
+
+#include <springs/io/csv_writer.hpp>
+#include <springs/scenes/sliding_object.hpp>
+
+#include <iostream>
+#include <string>
+#include <vector>
+
+using namespace springs;
+using springs::io::CsvWriter;
+using springs::io::Json;
+
+namespace {
+
+/// A part's value for one parameter, used where the parameter was left at its default.
+struct PartDefault {
+  const char* name;
+  double* target;
+  double value;
+  long* count = nullptr;  ///< set instead of target for an integer parameter
+};
+
+std::vector<PartDefault> part_defaults(const std::string& part, scenes::SlidingObjectDefinition& d,
+                                       app::SlideSettings& s) {
+  if (part == "a") return {{"kd", &d.kd, 5.0}, {"dt", &s.dt, 0.01}, {"v0", &d.v0, 5.0}};
+  if (part == "b") {
+    return {{"mass", &d.mass, 1.0}, {"g", &d.g, 10.0}, {"ks", &d.ks, 1000.0}, {"kd", &d.kd, 50.0},
+            {"L", &d.spacing, 1.0}, {"R", &d.surface.radius, 0.75}, {"v0", &d.v0, 10.0}, {"dt", &s.dt, 0.005}};
+  }
+  return {{"kd", &d.kd, 5.0},         {"dt", &s.dt, 0.01},    {"v0", &d.v0, 4.0},
+          {"drop-height", &d.drop_height, 3.0}, {"spin", &d.spin, 2.0}, {"vy0", &d.vy0, 0.0},
+          {"circles", nullptr, 60.0, &d.surface.count}};
+}
+
+Json settings_json(const scenes::SlidingObjectDefinition& d, const app::SlideSettings& s) {
+  Json j = Json::object();
+  j["rows"] = d.rows;
+  j["cols"] = d.cols;
+  j["mass"] = d.mass;
+  j["L"] = d.spacing;
+  j["ks"] = d.ks;
+  j["kd"] = d.kd;
+  j["g"] = d.g;
+  j["circles"] = d.surface.count;
+  j["R"] = d.surface.radius;
+  j["seed"] = std::to_string(d.surface.seed);
+  j["v0"] = d.v0;
+  j["vy0"] = d.vy0;
+  j["spin"] = d.spin;
+  j["drop_height"] = d.drop_height;
+  j["dt"] = s.dt;
+  j["t_end"] = s.t_end;
+  return j;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return app::run_main("ex4_macro", [&]() -> int {
+    scenes::SlidingObjectDefinition base;
+    app::SlideSettings base_settings;
+    std::string part = "all";
+    std::string out_dir = "out/ex4_macro";
+    app::Parameters p("ex4_macro",
+                      "Exercise 4 (section 3.4): the ex3 object as a macroscopic body with damped springs.\n"
+                      "Parts: a) kd = 5, dt = 0.01, v0 = 5;  b) m = 1, g = 10, ks = 1000, kd = 50, L = 1, "
+                      "R = 0.75, v0 = 10, dt = 0.005;  c) kd = 5, dt = 0.01, v0 = 4, 60 circles, dropped from 3 "
+                      "above the surface with spin 2/time. These part values replace the defaults shown below unless the "
+                      "option is given. Writes <part>.csv and summary.json to --out.");
+    p.add("part", part, "which part to run", {"a", "b", "c", "all"});
+    app::add_slide_options(p, base, base_settings);
+    p.add_text("out", out_dir, "output folder");
+    if (!p.parse(argc, argv)) return app::exit_ok;
+
+    const std::vector<std::string> parts = part == "all" ? std::vector<std::string>{"a", "b", "c"}
+                                                         : std::vector<std::string>{part};
+    // Every part's definition is made and checked (range, stability) before any output.
+    std::vector<scenes::SlidingObjectDefinition> defs;
+    std::vector<app::SlideSettings> settings;
+    for (const auto& name : parts) {
+      scenes::SlidingObjectDefinition d = base;
+      app::SlideSettings s = base_settings;
+      for (const auto& pd : part_defaults(name, d, s)) {
+        if (!p.is_default(pd.name)) continue;
+        if (pd.count) {
+          *pd.count = static_cast<long>(pd.value);
+        } else {
+          *pd.target = pd.value;
+        }
+      }
+      app::choose_time_step(scenes::make_sliding_object(d), s);
+      defs.push_back(d);
+      settings.push_back(s);
+    }
+
+    const auto out = app::make_output_dir(out_dir);
+    Json summary = app::summary_head("ex4_macro", p);
+    Json& results = summary["results"];
+    bool interrupted = false;
+    for (std::size_t k = 0; k < parts.size() && !interrupted; ++k) {
+      const std::string csv_name = parts[k] + ".csv";
+      CsvWriter csv((out / csv_name).string(), app::slide_csv_columns());
+      std::cout << "(" << parts[k] << ")\n";
+      app::SlideOutcome o;
+      try {
+        o = app::run_slide(defs[k], settings[k], &csv);
+      } catch (const SimulationError& e) {
+        app::record_failure(summary, e);
+        summary["failed_part"] = parts[k];
+        summary.save((out / "summary.json").string());
+        throw;
+      }
+      Json j = app::slide_json(o, defs[k]);
+      j["settings"] = settings_json(defs[k], settings[k]);
+      j["csv"] = csv_name;
+      results[parts[k]] = j;
+      std::cout << app::slide_report(o, defs[k]) << "wrote " << csv.path() << " (" << o.wall_seconds << " s)\n";
+      interrupted = o.run.status == RunStatus::interrupted;
+    }
+    summary["status"] = interrupted ? "interrupted" : "completed";
+    summary.save((out / "summary.json").string());
+    std::cout << "wrote " << (out / "summary.json").string() << "\n";
+    return interrupted ? app::exit_interrupted : app::exit_ok;
+  });
+}
