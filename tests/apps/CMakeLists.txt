@@ -67,3 +67,39 @@ springs_app_test(NAME ex2.bad_scenario_range APP ex2_spring ARGS --scenario ${CM
 springs_app_test(NAME ex2.blow_up_reported APP ex2_spring ARGS --part a --dt 0.5 EXPECT_CODE 3
   STDERR_REGEX "non-finite state at step [0-9]+ \\(t = [0-9.e+-]+\\), particle [01].*above the estimated stability limit 0.447"
   CHECKS "s['status'] == 'failed'" "s['failed_at_step'] > 0")
+
+# ---- ex3 ------------------------------------------------------------------------------------------
+springs_app_test(NAME ex3.default_v7 APP ex3_micro ARGS --v0 7
+  CHECKS "s['status'] == 'stopped'" "s['results']['end'] == 'left_surface'"
+         "0.05 < s['results']['friction']['mu'] < 0.4" "s['results']['friction']['mu_error'] > 0"
+         "abs(s['results']['mu_from_impulse'] - s['results']['friction']['mu']) < 0.05"
+         "s['results']['energy']['max_total_drift_relative_to_initial_kinetic'] < 2e-3"
+         "s['results']['wall_seconds'] < 1.0" "s['parameters']['v0'] == 7")
+springs_app_test(NAME ex3.scenario_v3 APP ex3_micro ARGS --scenario ${S}/ex3_v3.toml
+  CHECKS "s['parameter_sources']['v0'] == 'scenario'" "s['results']['end'] == 'left_surface'"
+         "0.05 < s['results']['friction']['mu'] < 0.4")
+springs_app_test(NAME ex3.long_surface_trusted APP ex3_micro ARGS --v0 3 --circles 200
+  CHECKS "s['results']['end'] == 'stopped'" "s['results']['friction']['trusted']"
+         "s['results']['friction']['r_squared'] > 0.95")
+springs_app_test(NAME ex3.short_run_flagged APP ex3_micro ARGS --t-end 0.2
+  CHECKS "s['results']['end'] == 't_end'" "not s['results']['friction']['trusted']")
+springs_app_test(NAME ex3.sweep APP ex3_micro ARGS --sweep --surfaces 5
+  CHECKS "len(s['results']['by_v0']) == 3" "s['results']['by_v0'][2]['runs'] == 5"
+         "s['results']['failed_runs'] == 0"
+         "s['results']['velocity_dependence']['ci95'][0] < s['results']['velocity_dependence']['slope_dmu_dv0'] < s['results']['velocity_dependence']['ci95'][1]")
+springs_app_test(NAME ex3.bad_sweep_list APP ex3_micro ARGS --sweep --sweep-v0 3,x EXPECT_CODE 2
+  STDERR_REGEX "option --sweep-v0: value 'x' is not allowed" NO_OUTPUT)
+
+# ---- ex4 ------------------------------------------------------------------------------------------
+springs_app_test(NAME ex4.part_a APP ex4_macro ARGS --scenario ${S}/ex4a_damped.toml
+  CHECKS "s['results']['a']['settings']['kd'] == 5" "s['results']['a']['settings']['dt'] == 0.01"
+         "s['results']['a']['stability']['substeps'] == 1" "0.05 < s['results']['a']['friction']['mu'] < 0.4"
+         "s['results']['a']['energy']['final']['total'] < s['results']['a']['energy']['initial']['total']")
+springs_app_test(NAME ex4.part_b APP ex4_macro ARGS --part b
+  CHECKS "s['results']['b']['settings']['ks'] == 1000" "s['results']['b']['settings']['R'] == 0.75"
+         "0.005 < s['results']['b']['stability']['leapfrog_dt_limit'] < 0.0055"
+         "s['results']['b']['stability']['substeps'] == 2" "s['results']['b']['end'] == 'left_surface'")
+springs_app_test(NAME ex4.part_b_unstable_refused APP ex4_macro ARGS --part b --dt 0.006 --substeps 1
+  EXPECT_CODE 2 STDERR_REGEX "dt/substeps = 0.006 is not below the leap-frog stability limit 0.0052" NO_OUTPUT)
+springs_app_test(NAME ex4.part_c_tumbles APP ex4_macro ARGS --scenario ${S}/ex4c_tumble.toml
+  CHECKS "s['results']['c']['tumbled']" "s['results']['c']['first_contact_time'] > 0.3")
