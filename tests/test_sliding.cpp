@@ -260,7 +260,7 @@ TEST_CASE("Exercise 3 with kd = 0 keeps the total energy", "[sliding][energy]") 
   // Leap-frog keeps a shadow energy within O((omega_max dt)^2) = (26.8 x 0.002)^2 = 2.9e-3 of
   // the vibrational energy, which stays below 15 % of the initial kinetic energy E_k0 here; each
   // mirror move changes the potential by about m g v_n dt. Together about 5e-4 E_k0, so the
-  // bound 2e-3 E_k0 has a margin of 4 (measured: 1.1e-4 E_k0 at v0 = 7).
+  // bound 2e-3 E_k0 has a margin of 4 (measured: 1.4e-4 E_k0 here).
   CHECK(r.max_drift < 2e-3 * r.kinetic_initial);
 }
 
