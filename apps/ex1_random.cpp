@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
     p.add("dt", d.dt, "time step", "time", app::Range::positive(10.0));
     p.add("steps", d.steps, "number of time steps", "steps", app::Range::closed(1, 1e9));
     p.add("sample-every", d.sample_every, "write a CSV row every this many steps", "steps", app::Range::closed(1, 1e9));
-    p.add("integrator", d.integrator, "integrator", {"leapfrog", "euler"});
+    p.add("integrator", d.integrator, "integrator", integrator_names());
     p.add_seed(d.scene.seed);
     p.add_text("out", d.out, "output folder");
     if (!p.parse(argc, argv)) return app::exit_ok;

@@ -392,7 +392,7 @@ int main(int argc, char** argv) {
     p.add("dt", d.dt, "time step of the time series", "time", app::Range::positive(1.0));
     p.add("t-end", d.t_end, "simulated time of each part", "time", app::Range::positive(1e6));
     p.add("sample-every", d.sample_every, "write a CSV row every this many steps", "steps", app::Range::closed(1, 1e9));
-    p.add("integrator", d.integrator, "integrator for the time series", {"leapfrog", "euler"});
+    p.add("integrator", d.integrator, "integrator for the time series", integrator_names());
     p.add("tolerance", d.tolerance, "part b: allowed relative energy variation per oscillation", "1",
           app::Range::positive(1.0));
     p.add("sweep-periods", d.sweep_periods, "part b: oscillations simulated per dt of the sweep", "periods",

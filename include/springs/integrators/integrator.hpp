@@ -16,6 +16,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace springs {
 
@@ -29,8 +30,13 @@ inline const char* integrator_name(IntegratorKind k) {
   return "?";
 }
 
-/// The names accepted by parse_integrator, for help texts and error messages.
-inline const char* integrator_choices() { return "leapfrog, euler"; }
+/// The names accepted by parse_integrator, for option choices, help texts and error messages.
+inline std::vector<std::string> integrator_names() { return {LeapFrog::name, ExplicitEuler::name}; }
+inline std::string integrator_choices() {
+  std::string list;
+  for (const auto& n : integrator_names()) list += (list.empty() ? "" : ", ") + n;
+  return list;
+}
 
 inline IntegratorKind parse_integrator(const std::string& name) {
   if (name == LeapFrog::name) return IntegratorKind::leapfrog;
