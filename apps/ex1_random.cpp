@@ -3,14 +3,17 @@
 /// stepped by leap-frog (Eqs. 32-33) for 1500 steps of dt = 0.1.
 
 #include "common/app.hpp"
+#include "common/frames.hpp"
 
 #include <springs/integrators/integrator.hpp>
 #include <springs/io/csv_writer.hpp>
 #include <springs/scenes/three_particles.hpp>
 #include <springs/simulation.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 using namespace springs;
@@ -27,6 +30,7 @@ struct Ex1Definition {
   long steps = 1500;      ///< number of steps
   long sample_every = 1;  ///< CSV row every this many steps
   std::string out = "out/ex1_random";
+  app::FrameOptions frames;  ///< --frames; 10 time units per second of video by default
 };
 
 /// Variance of one velocity component in the stationary state of
@@ -64,7 +68,10 @@ int main(int argc, char** argv) {
     p.add("integrator", d.integrator, "integrator", integrator_names());
     p.add_seed(d.scene.seed);
     p.add_text("out", d.out, "output folder");
+    d.frames.speed = 10.0;
+    app::add_frame_options(p, d.frames);
     if (!p.parse(argc, argv)) return app::exit_ok;
+    app::validate_frame_options(d.frames);
     d.scene.distribution = d.distribution == "normal" ? RandomDistribution::normal : RandomDistribution::uniform;
     const IntegratorKind kind = parse_integrator(d.integrator);
 
@@ -79,6 +86,15 @@ int main(int argc, char** argv) {
     long count = 0;
     auto model = scenes::make_three_particles(d.scene);
     const Matrix2 x0 = model.system.x;
+    // Frames: the particles and the lines 1-2, 2-3, 3-1 of the exercise's plot.
+    std::optional<app::FrameRecorder> frames;
+    if (d.frames.enabled) frames.emplace(d.frames, out / "frames", app::CameraPlan2D{});
+    const std::vector<std::pair<Index, Index>> triangle{{0, 1}, {1, 2}, {2, 0}};
+    app::SceneView2D view;
+    view.x = &model.system.x;
+    view.particle_radius = 0.03 * d.scene.length;
+    view.edges = &triangle;
+    const auto wall_start = std::chrono::steady_clock::now();
     RunResult result;
     try {
       result = with_integrator(kind, [&](auto integrator) {
@@ -89,6 +105,7 @@ int main(int argc, char** argv) {
         return run_synchronized(model, integrator, rs, [&](long n, double t, const Matrix2& v) {
           const auto& x = model.system.x;
           if (n % d.sample_every == 0) csv.row({t, x(0, 0), x(0, 1), x(1, 0), x(1, 1), x(2, 0), x(2, 1), model.energies(v).kinetic});
+          if (frames) frames->capture(t, view);
           if (2 * n >= d.steps) {
             sum_v2 += model.system.v.squaredNorm();
             sum_vx += model.system.v.col(0).sum();
@@ -105,6 +122,9 @@ int main(int argc, char** argv) {
       throw;
     }
     csv.close();
+    if (frames) {
+      summary["frames"] = frames->finish(std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
+    }
     const bool uniform = d.scene.distribution == RandomDistribution::uniform;
     const double sigma2 = d.scene.amplitude * d.scene.amplitude * (uniform ? 1.0 / 12.0 : 1.0);
     const double mean_force = d.scene.amplitude * (d.scene.offset - (uniform ? 0.5 : 0.0));

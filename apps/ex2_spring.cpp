@@ -4,6 +4,7 @@
 ///   d) rotating spring: angular momentum, length, angular velocity, equilibrium length.
 
 #include "common/app.hpp"
+#include "common/frames.hpp"
 
 #include <springs/analysis/oscillation.hpp>
 #include <springs/analysis/rotating_spring.hpp>
@@ -15,7 +16,9 @@
 #include <springs/stability.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <memory>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -42,6 +45,7 @@ struct Ex2Definition {
   std::string decay_dts = "0.001,0.002,0.005,0.01,0.02,0.05";  ///< part c: dt values [time]
   std::uint64_t seed = 1;                   ///< ex2 draws no random numbers; recorded for uniformity
   std::string out = "out/ex2_spring";
+  app::FrameOptions frames;                 ///< --frames: one folder per part, frames_a ... frames_d
 };
 
 std::vector<double> parse_list(const std::string& text, const std::string& option) {
@@ -60,12 +64,21 @@ std::vector<double> parse_list(const std::string& text, const std::string& optio
   return out;
 }
 
+/// Frames of one part's time series in OUT/frames_<part>, or none without --frames.
+std::unique_ptr<app::FrameRecorder> part_frames(const Ex2Definition& d, const std::filesystem::path& out,
+                                                const std::string& part) {
+  if (!d.frames.enabled) return nullptr;
+  app::CameraPlan2D plan;
+  plan.margin = 0.4 * d.body.rest_length;
+  return std::make_unique<app::FrameRecorder>(d.frames, out / ("frames_" + part), plan);
+}
+
 /// Runs the two-body system with `kind` and calls sample(t, model, v_n) every `every` steps.
 /// The energy is checked at every sample: the system is closed, so runaway growth means the
 /// integrator is unstable at this dt (EnergyGuard), and the run stops with SimulationError.
 template <class Sample>
 RunResult simulate(const scenes::TwoBodyDefinition& body, IntegratorKind kind, double dt, double t_end, long every,
-                   Sample&& sample) {
+                   Sample&& sample, app::FrameRecorder* frames = nullptr) {
   return with_integrator(kind, [&](auto integrator) {
     auto model = scenes::make_two_body(body);
     const auto est = estimate_stability(model.system, model.forces.get<SpringForce>().springs);
@@ -75,14 +88,23 @@ RunResult simulate(const scenes::TwoBodyDefinition& body, IntegratorKind kind, d
     rs.sample_every = every;
     rs.stability_limit = est.leapfrog_dt;
     const EnergyGuard guard(model.energies(model.system.v), dt, est.leapfrog_dt);
+    app::SceneView2D view;
+    view.x = &model.system.x;
+    view.springs = &model.forces.template get<SpringForce>().springs;
+    view.particle_radius = 0.06 * body.rest_length;
     const RunResult r = run_synchronized(model, integrator, rs, [&](long n, double t, const Matrix2& v) {
       guard.check(n, t, model.energies(v));
       sample(t, model, v);
+      if (frames) frames->capture(t, view);
       return true;
     });
     if (r.status == RunStatus::interrupted) throw app::Interrupted{};
     return r;
   });
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 double spring_length(const scenes::TwoBodyModel& m) { return (m.system.x.row(1) - m.system.x.row(0)).norm(); }
@@ -96,6 +118,8 @@ Json part_a(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
   std::vector<double> t, len;
   double x_cm_drift = 0.0;
   const double x_cm0 = 0.5 * d.body.separation;
+  auto frames = part_frames(d, out, "a");
+  const auto wall = std::chrono::steady_clock::now();
   simulate(d.body, kind, d.dt, d.t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2&) {
     t.push_back(time);
     len.push_back(spring_length(m));
@@ -104,11 +128,12 @@ Json part_a(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
       const auto& x = m.system.x;
       csv.row({time, x(0, 0), x(0, 1), x(1, 0), x(1, 1), len.back()});
     }
-  });
+  }, frames.get());
   const auto extrema = analysis::find_extrema(t, len);
   const double period = analysis::mean_period(extrema);
   const double analytic = scenes::two_body_period(d.body);
   Json j;
+  if (frames) j["frames"] = frames->finish(seconds_since(wall));
   j["csv"] = "a_motion.csv";
   j["period_numeric"] = period;
   j["period_analytic"] = analytic;
@@ -187,15 +212,18 @@ Json part_b(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
   const double period = scenes::two_body_period(d.body);
   std::vector<double> t, e;
   long n = 0;
+  auto frames = part_frames(d, out, "b");
+  const auto wall = std::chrono::steady_clock::now();
   simulate(d.body, kind, d.dt, d.t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2& v) {
     const Energies en = m.energies(v);
     t.push_back(time);
     e.push_back(en.total());
     if (n++ % d.sample_every == 0) csv.row({time, en.kinetic, en.potential, en.spring, en.total()});
-  });
+  }, frames.get());
   auto model = scenes::make_two_body(d.body);
   const auto est = estimate_stability(model.system, model.forces.get<SpringForce>().springs);
   Json j;
+  if (frames) j["frames"] = frames->finish(seconds_since(wall));
   j["csv"] = "b_energy.csv";
   j["energy_initial"] = e.front();
   j["energy_variation_per_oscillation"] = analysis::max_variation_per_period(t, e, period);
@@ -228,15 +256,19 @@ Json part_c(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
   body.kd = d.damped_kd;
   const double analytic = analysis::damped_spring_decay_time(body.mass, body.kd, d.fraction);
   const double t_end = std::max(d.t_end, 1.5 * analytic);
+  Json frames_json;
   {
     std::vector<std::string> c{"t [time]"};
     c.insert(c.end(), energy_columns.begin(), energy_columns.end());
     c.push_back("spring_length [length]");
     CsvWriter csv((out / "c_damped.csv").string(), c);
+    auto frames = part_frames(d, out, "c");
+    const auto wall = std::chrono::steady_clock::now();
     simulate(body, kind, d.dt, t_end, d.sample_every, [&](double time, const scenes::TwoBodyModel& m, const Matrix2& v) {
       const Energies en = m.energies(v);
       csv.row({time, en.kinetic, en.potential, en.spring, en.total(), spring_length(m)});
-    });
+    }, frames.get());
+    if (frames) frames_json = frames->finish(seconds_since(wall));
   }
   CsvWriter csv((out / "c_decay.csv").string(),
                 {"dt [time]", "decay_time_numeric [time]", "decay_time_analytic [time]", "relative_error [1]",
@@ -261,6 +293,7 @@ Json part_c(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
     per_dt << (per_dt.tellp() > 0 ? ", " : "") << m.time_to_fraction << " (dt = " << dt << ")";
   }
   Json j;
+  if (d.frames.enabled) j["frames"] = frames_json;
   j["csv"] = "c_damped.csv";
   j["decay_csv"] = "c_decay.csv";
   j["kd"] = body.kd;
@@ -292,6 +325,8 @@ Json part_d(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
   double j_min = std::numeric_limits<double>::infinity(), j_max = -j_min, j0 = 0.0, e0 = 0.0;
   double w_min = j_min, w_max = -j_min;
   long n = 0;
+  auto frames = part_frames(d, out, "d");
+  const auto wall = std::chrono::steady_clock::now();
   simulate(body, kind, d.dt, d.t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2& v) {
     const Vector2 r = m.system.x.row(1) - m.system.x.row(0);
     const Vector2 rdot = v.row(1) - v.row(0);
@@ -311,7 +346,7 @@ Json part_d(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
       const Energies en = m.energies(v);
       csv.row({time, jn, m.system.angular_momentum(), r.norm(), omega, en.kinetic, en.potential, en.spring, en.total()});
     }
-  });
+  }, frames.get());
   analysis::RotatingSpring rot{body.mass, body.ks, body.rest_length, j0};
   const double l_eq = rot.equilibrium_length();
   // The centre of mass is at rest, so all of E0 is in the relative motion: U(l) = E0 at the turning points.
@@ -341,6 +376,7 @@ Json part_d(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
   for (double l : len) mean_length += l;
   mean_length /= static_cast<double>(len.size());
   Json j;
+  if (frames) j["frames"] = frames->finish(seconds_since(wall));
   j["csv"] = "d_rotation.csv";
   j["angular_momentum_initial"] = j0;
   j["angular_momentum_relative_variation"] = (j_max - j_min) / std::abs(j0);
@@ -401,7 +437,9 @@ int main(int argc, char** argv) {
     p.add_text("decay-dts", d.decay_dts, "part c: comma-separated time steps to measure the decay time with [time]");
     p.add_seed(d.seed);
     p.add_text("out", d.out, "output folder");
+    app::add_frame_options(p, d.frames);
     if (!p.parse(argc, argv)) return app::exit_ok;
+    app::validate_frame_options(d.frames);
     parse_list(d.decay_dts, "decay-dts");  // validate before any output
     const IntegratorKind kind = parse_integrator(d.integrator);
 

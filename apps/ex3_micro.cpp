@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <thread>
 #include <vector>
@@ -177,7 +178,12 @@ int main(int argc, char** argv) {
           app::Range::closed(2, 1e6));
     p.add("threads", threads, "worker threads of the sweep; 0 = one per core", "threads", app::Range::closed(0, 256));
     p.add_text("out", out_dir, "output folder");
+    app::FrameOptions frames;
+    frames.speed = 0.25;
+    app::add_frame_options(p, frames);
     if (!p.parse(argc, argv)) return app::exit_ok;
+    app::validate_frame_options(frames);
+    if (sweep && frames.enabled) throw app::UsageError("option --frames: not available with --sweep (frames are of a single run)");
     if (sweep) parse_speeds(sweep_speeds);  // validate before any output
     app::choose_time_step(scenes::make_sliding_object(d), s);  // refuse an unstable dt before any output
 
@@ -186,9 +192,11 @@ int main(int argc, char** argv) {
     if (sweep) return sweep_main(d, s, sweep_speeds, surfaces, threads, out, summary);
 
     CsvWriter csv((out / "ex3.csv").string(), app::slide_csv_columns());
+    std::unique_ptr<app::FrameRecorder> recorder;
+    if (frames.enabled) recorder = std::make_unique<app::FrameRecorder>(frames, out / "frames", app::slide_camera(d));
     app::SlideOutcome o;
     try {
-      o = app::run_slide(d, s, &csv);
+      o = app::run_slide(d, s, &csv, recorder.get());
     } catch (const SimulationError& e) {
       app::record_failure(summary, e);
       summary.save((out / "summary.json").string());
@@ -197,6 +205,7 @@ int main(int argc, char** argv) {
     app::record_status(summary, o.run);
     summary["results"] = app::slide_json(o, d);
     summary["results"]["csv"] = "ex3.csv";
+    if (recorder) summary["results"]["frames"] = recorder->finish(o.wall_seconds);
     std::cout << app::slide_report(o, d);
     summary.save((out / "summary.json").string());
     std::cout << "wrote " << csv.path() << " and " << (out / "summary.json").string() << " (" << o.wall_seconds

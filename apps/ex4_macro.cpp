@@ -12,6 +12,7 @@
 #include <springs/scenes/sliding_object.hpp>
 
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -79,7 +80,11 @@ int main(int argc, char** argv) {
     p.add("part", part, "which part to run", {"a", "b", "c", "all"});
     app::add_slide_options(p, base, base_settings);
     p.add_text("out", out_dir, "output folder");
+    app::FrameOptions frames;
+    frames.speed = 0.5;
+    app::add_frame_options(p, frames);
     if (!p.parse(argc, argv)) return app::exit_ok;
+    app::validate_frame_options(frames);
 
     const std::vector<std::string> parts = part == "all" ? std::vector<std::string>{"a", "b", "c"}
                                                          : std::vector<std::string>{part};
@@ -110,9 +115,13 @@ int main(int argc, char** argv) {
       const std::string csv_name = parts[k] + ".csv";
       CsvWriter csv((out / csv_name).string(), app::slide_csv_columns());
       std::cout << "(" << parts[k] << ")\n";
+      std::unique_ptr<app::FrameRecorder> recorder;
+      if (frames.enabled) {
+        recorder = std::make_unique<app::FrameRecorder>(frames, out / ("frames_" + parts[k]), app::slide_camera(defs[k]));
+      }
       app::SlideOutcome o;
       try {
-        o = app::run_slide(defs[k], settings[k], &csv);
+        o = app::run_slide(defs[k], settings[k], &csv, recorder.get());
       } catch (const SimulationError& e) {
         app::record_failure(summary, e);
         summary["failed_part"] = parts[k];
@@ -122,6 +131,7 @@ int main(int argc, char** argv) {
       Json j = app::slide_json(o, defs[k]);
       j["settings"] = settings_json(defs[k], settings[k]);
       j["csv"] = csv_name;
+      if (recorder) j["frames"] = recorder->finish(o.wall_seconds);
       results[parts[k]] = j;
       std::cout << app::slide_report(o, defs[k]) << "wrote " << csv.path() << " (" << o.wall_seconds << " s)\n";
       interrupted = o.run.status == RunStatus::interrupted;

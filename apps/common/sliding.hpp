@@ -4,6 +4,7 @@
 /// step against the stability limit, one slide with its CSV, friction fit and energy bookkeeping,
 /// and its summary.
 
+#include "frames.hpp"
 #include "parameters.hpp"
 
 #include <springs/analysis/friction.hpp>
@@ -133,12 +134,26 @@ inline const std::vector<std::string>& slide_csv_columns() {
   return columns;
 }
 
+/// A camera that follows the object along x and shows the circles whole and the object's
+/// highest start (drop height included), with a margin of one spacing.
+inline CameraPlan2D slide_camera(const scenes::SlidingObjectDefinition& d) {
+  CameraPlan2D plan;
+  plan.follow_x = true;
+  const double bottom = d.surface.height - d.surface.radius;
+  const double top = d.surface.height + d.surface.radius + d.clearance + d.drop_height +
+                     static_cast<double>(d.rows - 1) * d.spacing;
+  plan.centre = Vector2(0.0, 0.5 * (bottom + top));
+  plan.half_height = 0.5 * (top - bottom) + d.spacing;
+  return plan;
+}
+
 /// Runs one slide with leap-frog until the object leaves the surface, stops, or t_end; writes a
 /// CSV row every sample_every steps of dt when `csv` is given. Samples vx_cm at every dt for the
 /// friction fit (buffers reserved up front, so the loop does not allocate) and E_tot for the
-/// drift. Throws SimulationError if the state stops being finite.
+/// drift; draws frames at every dt when `frames` is given. Throws SimulationError if the state
+/// stops being finite.
 inline SlideOutcome run_slide(const scenes::SlidingObjectDefinition& d, const SlideSettings& s,
-                              io::CsvWriter* csv = nullptr) {
+                              io::CsvWriter* csv = nullptr, FrameRecorder* frames = nullptr) {
   const auto wall_start = std::chrono::steady_clock::now();
   SlideOutcome out;
   auto model = scenes::make_sliding_object(d);
@@ -168,8 +183,16 @@ inline SlideOutcome run_slide(const scenes::SlidingObjectDefinition& d, const Sl
   double angle = 0.0;
   bool moving = false;
   scenes::SlideState state = scenes::SlideState::sliding;
+  SceneView2D view;
+  view.x = &model.system.x;
+  view.particle_radius = 0.1 * d.spacing;
+  view.springs = &model.forces.get<SpringForce>().springs;
+  view.circle_x = &surface.centre_x;
+  view.circle_y = surface.centre_y;
+  view.circle_radius = surface.radius;
   LeapFrog integrator;
   out.run = run_synchronized(model, integrator, rs, [&](long step, double t, const Matrix2& v) {
+    if (frames) frames->capture(t, view);
     const long n = step / k;
     const Vector2 vcm = model.system.centre_of_mass_velocity(v);
     if (out.first_contact_time < 0.0 && surface.contacts > 0) out.first_contact_time = t;

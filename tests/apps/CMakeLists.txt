@@ -103,3 +103,19 @@ springs_app_test(NAME ex4.part_b_unstable_refused APP ex4_macro ARGS --part b --
   EXPECT_CODE 2 STDERR_REGEX "dt/substeps = 0.006 is not below the leap-frog stability limit 0.0052" NO_OUTPUT)
 springs_app_test(NAME ex4.part_c_tumbles APP ex4_macro ARGS --scenario ${S}/ex4c_tumble.toml
   CHECKS "s['results']['c']['tumbled']" "s['results']['c']['first_contact_time'] > 0.3")
+
+# ---- frames ---------------------------------------------------------------------------------------
+springs_app_test(NAME frames.bad_size APP ex2_spring ARGS --part a --frames --size 1280x7 EXPECT_CODE 2
+  STDERR_REGEX "option --size: value '1280x7' is not allowed" NO_OUTPUT)
+if(SPRINGS_HAVE_RENDER)
+  # 1 time unit at 30 frames per time unit: frames at t = 0, 1/30, ..., 1 (31 of them).
+  springs_app_test(NAME frames.ex2_part_d APP ex2_spring ARGS --part d --t-end 1 --frames --size 320x180
+    CHECKS "s['results']['d']['frames']['frames'] == 31" "s['results']['d']['frames']['encode_ms_per_frame'] > 0")
+  springs_app_test(NAME frames.ex1 APP ex1_random ARGS --steps 30 --frames --size 160x90
+    CHECKS "s['frames']['frames'] == 10")
+  springs_app_test(NAME frames.ex3 APP ex3_micro ARGS --v0 7 --t-end 0.2 --frames --size 320x180
+    CHECKS "s['results']['frames']['frames'] >= 24")
+else()
+  springs_app_test(NAME frames.unavailable APP ex2_spring ARGS --part a --frames EXPECT_CODE 2
+    STDERR_REGEX "this build has no rendering" NO_OUTPUT)
+endif()

@@ -318,3 +318,25 @@ TEST_CASE("two renderers alternate frames, and a moved context keeps its buffer"
   moved.begin_frame(camera);
   CHECK(moved.end_frame().pixel(63, 63) == Colour({0, 0, 0}));
 }
+
+TEST_CASE("smoothed 2D edges blend into the background; without smoothing the edge is hard", "[render][antialias]") {
+  // One disc of radius 0.5 at the origin, camera 2 lengths high on 100 pixels: the rim crosses
+  // row 50 near column 25. Count pixels of that row that are neither background nor disc colour.
+  auto mixed_pixels = [](bool smooth) {
+    RendererSettings settings = small_settings(100, 100);
+    settings.smooth_edges = smooth;
+    Renderer<2> renderer(settings);
+    Matrix2 centre = Matrix2::Zero(1, 2);
+    renderer.begin_frame(Camera2D{});
+    renderer.draw_particles(centre, 0.5, colours::particle);
+    const Image& image = renderer.end_frame();
+    int mixed = 0;
+    for (int column = 0; column < 100; ++column) {
+      const Colour c = image.pixel(column, 50);
+      if (c != colours::background && c != colours::particle) ++mixed;
+    }
+    return mixed;
+  };
+  CHECK(mixed_pixels(false) == 0);
+  CHECK(mixed_pixels(true) >= 2);  // at least one blended pixel on each side of the disc
+}

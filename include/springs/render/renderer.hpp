@@ -22,14 +22,16 @@
 
 namespace springs::render {
 
-/// How a Renderer draws; the defaults make a 1280x720 frame with 2x2 supersampling.
+/// How a Renderer draws; the defaults make a 1280x720 frame, edges anti-aliased by line smoothing.
 struct RendererSettings {
   int width = 1280;                     ///< output image width [pixels]
   int height = 720;                     ///< output image height [pixels]
-  int supersample = 2;                  ///< draw at supersample times the size per axis, then average
+  int supersample = 1;                  ///< draw at supersample times the size per axis, then average
                                         ///< supersample x supersample blocks (anti-aliasing); 1 to 4
   Colour background = colours::background;  ///< colour of every pixel nothing is drawn on
   int circle_segments = 48;             ///< edges of the polygon that approximates a disc, >= 8
+  bool smooth_edges = true;             ///< 2D: anti-alias lines and disc rims with GL_LINE_SMOOTH
+                                        ///< (coverage blending), so supersample 1 still has clean edges
   int sphere_slices = 24;               ///< sphere mesh divisions around the axis (3D), >= 6
   int sphere_stacks = 16;               ///< sphere mesh divisions pole to pole (3D), >= 4
   Vector3 light_direction{0.3, 0.4, 1.0};  ///< towards the light, camera frame: x right, y up,
@@ -121,6 +123,11 @@ class Renderer {
     begin_batch();
     for (Index i = 0; i < centres.rows(); ++i) add_disc(centres(i, 0), centres(i, 1), radius, colour);
     flush_batch(GL_TRIANGLES);
+    if (smooth()) {
+      begin_batch();
+      for (Index i = 0; i < centres.rows(); ++i) add_rim(centres(i, 0), centres(i, 1), radius, colour);
+      flush_lines(1.0);
+    }
   }
 
   /// Filled discs of radius radii[i] [length] at centres.row(i) [length] (2D only).
@@ -133,6 +140,11 @@ class Renderer {
     begin_batch();
     for (Index i = 0; i < centres.rows(); ++i) add_disc(centres(i, 0), centres(i, 1), radii[i], colour);
     flush_batch(GL_TRIANGLES);
+    if (smooth()) {
+      begin_batch();
+      for (Index i = 0; i < centres.rows(); ++i) add_rim(centres(i, 0), centres(i, 1), radii[i], colour);
+      flush_lines(1.0);
+    }
   }
 
   /// Every spring of `springs` as a line `line_width` [output pixels] wide between the positions
@@ -153,8 +165,7 @@ class Renderer {
         add_vertex(x.row(b), colour);
       }
     }
-    glLineWidth(static_cast<GLfloat>(line_width * settings_.supersample));
-    flush_batch(GL_LINES);
+    flush_lines(line_width);
   }
 
   /// Straight segments from starts.row(k) to ends.row(k) [length], `line_width` [output pixels]
@@ -169,8 +180,7 @@ class Renderer {
       add_vertex(starts.row(k), colour);
       add_vertex(ends.row(k), colour);
     }
-    glLineWidth(static_cast<GLfloat>(line_width * settings_.supersample));
-    flush_batch(GL_LINES);
+    flush_lines(line_width);
   }
 
   /// The particles at the rows of `x` [length], all of radius `radius` [length] and one colour:
@@ -180,6 +190,11 @@ class Renderer {
       begin_batch();
       for (Index i = 0; i < x.rows(); ++i) add_disc(x(i, 0), x(i, 1), radius, colour);
       flush_batch(GL_TRIANGLES);
+      if (smooth()) {
+        begin_batch();
+        for (Index i = 0; i < x.rows(); ++i) add_rim(x(i, 0), x(i, 1), radius, colour);
+        flush_lines(1.0);
+      }
     } else {
       begin_spheres();
       for (Index i = 0; i < x.rows(); ++i) draw_sphere(x.row(i), radius, colour);
@@ -197,6 +212,11 @@ class Renderer {
       begin_batch();
       for (Index i = 0; i < x.rows(); ++i) add_disc(x(i, 0), x(i, 1), radius, colours[i]);
       flush_batch(GL_TRIANGLES);
+      if (smooth()) {
+        begin_batch();
+        for (Index i = 0; i < x.rows(); ++i) add_rim(x(i, 0), x(i, 1), radius, colours[i]);
+        flush_lines(1.0);
+      }
     } else {
       begin_spheres();
       for (Index i = 0; i < x.rows(); ++i) draw_sphere(x.row(i), radius, colours[i]);
@@ -290,6 +310,33 @@ class Renderer {
       add_point(cx, cy, colour);
       add_point(cx + radius * unit_circle_[k][0], cy + radius * unit_circle_[k][1], colour);
       add_point(cx + radius * unit_circle_[k + 1][0], cy + radius * unit_circle_[k + 1][1], colour);
+    }
+  }
+
+  /// Edge smoothing applies in 2D when enabled (3D relies on supersampling).
+  bool smooth() const { return Dim == 2 && settings_.smooth_edges; }
+
+  /// The rim of a disc as line segments, drawn smooth over the disc's hard polygon edge.
+  void add_rim(double cx, double cy, double radius, Colour colour) {
+    for (std::size_t k = 0; k + 1 < unit_circle_.size(); ++k) {
+      add_point(cx + radius * unit_circle_[k][0], cy + radius * unit_circle_[k][1], colour);
+      add_point(cx + radius * unit_circle_[k + 1][0], cy + radius * unit_circle_[k + 1][1], colour);
+    }
+  }
+
+  /// Draws the batch as lines `line_width` output pixels wide, anti-aliased when smooth().
+  void flush_lines(double line_width) {
+    glLineWidth(static_cast<GLfloat>(line_width * settings_.supersample));
+    if (smooth()) {
+      glEnable(GL_LINE_SMOOTH);
+      glHint(GL_LINE_SMOOTH_HINT, GL_NICEST);
+      glEnable(GL_BLEND);
+      glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    }
+    flush_batch(GL_LINES);
+    if (smooth()) {
+      glDisable(GL_BLEND);
+      glDisable(GL_LINE_SMOOTH);
     }
   }
 

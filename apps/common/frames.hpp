@@ -1,0 +1,206 @@
+#pragma once
+/// \file frames.hpp
+/// Frames for every app: the options (--frames, --fps, --playback-speed, --size, --supersample), and a
+/// FrameRecorder that draws a 2D scene offscreen (OSMesa) at a frame rate in simulation time and
+/// hands the images to a background PNG encoder, as OUT/frames.../frame_000000.png for ffmpeg.
+
+#include "parameters.hpp"
+
+#include <springs/io/json.hpp>
+#include <springs/spring_list.hpp>
+#include <springs/types.hpp>
+
+#if SPRINGS_HAVE_RENDER
+#include <springs/render/frame_clock.hpp>
+#include <springs/render/frame_sink.hpp>
+#include <springs/render/renderer.hpp>
+#endif
+
+#include <cstdio>
+#include <algorithm>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace springs::app {
+
+/// What the frame options ask for. Frames are off unless --frames is given.
+struct FrameOptions {
+  bool enabled = false;           ///< write PNG frames
+  double fps = 30.0;              ///< frames per second of video [1/s]
+  double speed = 1.0;             ///< simulation time shown per second of video [time/s]
+  std::string size = "1280x720";  ///< frame size WxH [pixels]
+  long supersample = 1;           ///< supersampling per axis (1 = off; 2D edges are smoothed anyway)
+  int width = 1280, height = 720; ///< parsed from size
+};
+
+inline void add_frame_options(Parameters& p, FrameOptions& f) {
+  p.add_flag("frames", f.enabled, "write PNG frames (OSMesa) to OUT/frames*/frame_NNNNNN.png for tools/make_video.sh");
+  p.add("fps", f.fps, "frame rate of the video", "frames/s", Range::closed(1, 240));
+  p.add("playback-speed", f.speed, "simulation time shown per second of video", "time/s", Range::positive(1e6));
+  p.add_text("size", f.size, "frame size WxH in pixels, each even and in [16, 7680]");
+  p.add("supersample", f.supersample, "anti-aliasing factor per axis (1 = off)", "1", Range::closed(1, 4));
+}
+
+/// Checks the frame options (before any output is written): the size, and that this build can
+/// render at all.
+inline void validate_frame_options(FrameOptions& f) {
+  int w = 0, h = 0;
+  char tail = 0;
+  if (std::sscanf(f.size.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 16 || h < 16 || w > 7680 || h > 7680 ||
+      w % 2 || h % 2) {
+    throw UsageError("option --size: value '" + f.size + "' is not allowed (allowed: WxH, each even and in [16, 7680])");
+  }
+  f.width = w;
+  f.height = h;
+#if !SPRINGS_HAVE_RENDER
+  if (f.enabled) {
+    throw UsageError("option --frames: this build has no rendering (OSMesa and libpng were not found when it was "
+                     "configured); install them with tools/install-deps.sh and reconfigure");
+  }
+#endif
+}
+
+/// What to draw in one 2D frame: plain views of the app's data, valid for the call.
+struct SceneView2D {
+  const Matrix2* x = nullptr;                          ///< particle positions [length]
+  double particle_radius = 0.05;                       ///< drawn radius [length], at least min_particle_pixels
+  double min_particle_pixels = 4.0;                    ///< smallest drawn radius [output pixels]
+  const SpringList* springs = nullptr;                 ///< springs, coloured by strain
+  const std::vector<std::pair<Index, Index>>* edges = nullptr;  ///< extra lines between particles (ex1's triangle)
+  const std::vector<double>* circle_x = nullptr;       ///< rigid circle centres along x [length]
+  double circle_y = 0.0;                               ///< their common height [length]
+  double circle_radius = 0.0;                          ///< their radius [length]
+};
+
+/// How the 2D camera moves.
+struct CameraPlan2D {
+  bool follow_x = false;   ///< follow the particles' mean x (sliding objects); else fit everything seen so far
+  Vector2 centre = Vector2::Zero();  ///< follow_x: the y of the image centre (x is followed) [length]
+  double half_height = 1.0;          ///< follow_x: half the visible height [length]
+  double margin = 0.3;               ///< fit: space around the particles [length]
+};
+
+#if SPRINGS_HAVE_RENDER
+
+/// Draws frames at the FrameClock's times and writes them through a FrameSink (PNG encoding on
+/// its worker thread, so the simulation thread only draws).
+class FrameRecorder {
+ public:
+  FrameRecorder(const FrameOptions& options, const std::filesystem::path& directory, const CameraPlan2D& plan)
+      : renderer_(settings(options)),
+        clock_(options.fps, options.speed),
+        sink_(make_directory(directory)),
+        plan_(plan) {}
+
+  /// Draws and queues the frames due at simulation time t [time] (none, one, or several copies
+  /// of one image when a step spans several frame times).
+  void capture(double t, const SceneView2D& view) {
+    const long long due = clock_.due_frames(t);
+    if (due == 0) return;
+    aim(view);
+    renderer_.begin_frame(camera_);
+    if (view.circle_x && !view.circle_x->empty()) {
+      circles_.resize(static_cast<Index>(view.circle_x->size()), 2);
+      for (Index k = 0; k < circles_.rows(); ++k) circles_.row(k) << (*view.circle_x)[static_cast<std::size_t>(k)], view.circle_y;
+      renderer_.draw_circles(circles_, view.circle_radius, render::colours::obstacle);
+    }
+    if (view.springs) renderer_.draw_springs(*view.x, *view.springs, 2.0);
+    if (view.edges && !view.edges->empty()) {
+      const auto& edges = *view.edges;
+      starts_.resize(static_cast<Index>(edges.size()), 2);
+      ends_.resize(starts_.rows(), 2);
+      for (std::size_t k = 0; k < edges.size(); ++k) {
+        starts_.row(static_cast<Index>(k)) = view.x->row(edges[k].first);
+        ends_.row(static_cast<Index>(k)) = view.x->row(edges[k].second);
+      }
+      renderer_.draw_segments(starts_, ends_, render::colours::relaxed, 2.0);
+    }
+    const double radius = std::max(view.particle_radius, view.min_particle_pixels * camera_.world_per_pixel(renderer_.height()));
+    renderer_.draw_particles(*view.x, radius, render::colours::particle);
+    const render::Image& image = renderer_.end_frame();
+    const double draw_ms = renderer_.last_frame_milliseconds();
+    for (long long k = 0; k < due; ++k) sink_.push(image, k == 0 ? draw_ms : 0.0);
+  }
+
+  /// Waits for the encoder and returns the timings for summary.json; `run_seconds` is the wall
+  /// time of the whole run, to report the share that drawing and waiting for the encoder took.
+  io::Json finish(double run_seconds) {
+    sink_.finish();
+    const auto t = sink_.timings();
+    io::Json j = io::Json::object();
+    j["directory"] = sink_.directory();
+    j["frames"] = static_cast<long>(t.frames);
+    j["fps"] = clock_.fps();
+    j["speed"] = clock_.speed();
+    j["draw_ms_per_frame"] = t.draw_per_frame();
+    j["encode_ms_per_frame"] = t.encode_per_frame();
+    j["wait_ms_total"] = t.wait_milliseconds;
+    j["share_of_run_on_simulation_thread"] =
+        run_seconds > 0.0 ? (t.draw_milliseconds + t.wait_milliseconds) / (1000.0 * run_seconds) : 0.0;
+    return j;
+  }
+
+ private:
+  static render::RendererSettings settings(const FrameOptions& o) {
+    render::RendererSettings s;
+    s.width = o.width;
+    s.height = o.height;
+    s.supersample = static_cast<int>(o.supersample);
+    return s;
+  }
+  static std::string make_directory(const std::filesystem::path& d) {
+    std::error_code ec;
+    std::filesystem::create_directories(d, ec);
+    if (ec) throw std::runtime_error("cannot create frame folder " + d.string() + ": " + ec.message());
+    return d.string();
+  }
+
+  void aim(const SceneView2D& view) {
+    const Matrix2& x = *view.x;
+    if (plan_.follow_x) {
+      camera_.half_height = plan_.half_height;
+      camera_.centre = Vector2(x.col(0).mean(), plan_.centre[1]);
+      return;
+    }
+    // Fit the union of every frame's particles so far: the view only ever zooms out.
+    const Vector2 lo = x.colwise().minCoeff(), hi = x.colwise().maxCoeff();
+    if (!seen_) {
+      seen_min_ = lo;
+      seen_max_ = hi;
+      seen_ = true;
+    } else {
+      seen_min_ = seen_min_.cwiseMin(lo);
+      seen_max_ = seen_max_.cwiseMax(hi);
+    }
+    camera_.fit(seen_min_, seen_max_, plan_.margin, renderer_.aspect());
+  }
+
+  render::Renderer<2> renderer_;
+  render::FrameClock clock_;
+  render::FrameSink sink_;
+  CameraPlan2D plan_;
+  render::Camera2D camera_;
+  bool seen_ = false;
+  Vector2 seen_min_ = Vector2::Zero(), seen_max_ = Vector2::Zero();
+  Matrix2 circles_, starts_, ends_;
+};
+
+#else
+
+/// Without OSMesa there are no frames: validate_frame_options() refuses --frames, so this is
+/// never constructed; it keeps the apps free of #if blocks.
+class FrameRecorder {
+ public:
+  FrameRecorder(const FrameOptions&, const std::filesystem::path&, const CameraPlan2D&) {
+    throw std::logic_error("FrameRecorder: this build has no rendering");
+  }
+  void capture(double, const SceneView2D&) {}
+  io::Json finish(double) { return io::Json(); }
+};
+
+#endif
+
+}  // namespace springs::app
