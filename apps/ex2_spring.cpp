@@ -48,20 +48,9 @@ struct Ex2Definition {
   app::FrameOptions frames;                 ///< --frames: one folder per part, frames_a ... frames_d
 };
 
-std::vector<double> parse_list(const std::string& text, const std::string& option) {
-  std::vector<double> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    char* end = nullptr;
-    const double x = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !(x > 0.0) || !(x < 1.0)) {
-      throw app::UsageError("option --" + option + ": value '" + item + "' is not allowed (allowed: numbers in (0, 1), comma-separated)");
-    }
-    out.push_back(x);
-  }
-  if (out.empty()) throw app::UsageError("option --" + option + ": empty list");
-  return out;
+/// Part c's time steps, each in (0, 1).
+std::vector<double> decay_time_steps(const Ex2Definition& d) {
+  return app::parse_number_list(d.decay_dts, "decay-dts", {0.0, 1.0, true, true});
 }
 
 /// Frames of one part's time series in OUT/frames_<part>, or none without --frames.
@@ -275,7 +264,7 @@ Json part_c(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
                  "decay_rate_numeric [1/time]"});
   Json rows = Json::array();
   std::ostringstream per_dt;
-  for (double dt : parse_list(d.decay_dts, "decay-dts")) {
+  for (double dt : decay_time_steps(d)) {
     std::vector<double> t, r;
     simulate(body, kind, dt, t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2&) {
       t.push_back(time);
@@ -440,7 +429,7 @@ int main(int argc, char** argv) {
     app::add_frame_options(p, d.frames);
     if (!p.parse(argc, argv)) return app::exit_ok;
     app::validate_frame_options(d.frames);
-    parse_list(d.decay_dts, "decay-dts");  // validate before any output
+    decay_time_steps(d);  // validate before any output
     const IntegratorKind kind = parse_integrator(d.integrator);
 
     const auto out = app::make_output_dir(d.out);

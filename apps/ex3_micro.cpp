@@ -25,21 +25,9 @@ using springs::io::Json;
 
 namespace {
 
+/// The sweep's initial speeds: at least two, each in (0, 1000].
 std::vector<double> parse_speeds(const std::string& text) {
-  std::vector<double> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    char* end = nullptr;
-    const double x = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !(x > 0.0) || !(x <= 1000.0)) {
-      throw app::UsageError("option --sweep-v0: value '" + item +
-                            "' is not allowed (allowed: numbers in (0, 1000], comma-separated)");
-    }
-    out.push_back(x);
-  }
-  if (out.size() < 2) throw app::UsageError("option --sweep-v0: need at least two speeds, got '" + text + "'");
-  return out;
+  return app::parse_number_list(text, "sweep-v0", {0.0, 1000.0, true, false}, 2);
 }
 
 /// One run of the sweep.

@@ -55,6 +55,28 @@ struct Range {
   }
 };
 
+/// Parses a comma-separated list of numbers given to option --`option`, each in `range`, at least
+/// `min_count` of them. Throws UsageError naming the option, the bad item and the range.
+inline std::vector<double> parse_number_list(const std::string& text, const std::string& option, const Range& range,
+                                             std::size_t min_count = 1) {
+  std::vector<double> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    char* end = nullptr;
+    const double x = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !range.contains(x)) {
+      throw UsageError("option --" + option + ": value '" + item + "' is not allowed (allowed: numbers in " +
+                       range.text() + ", comma-separated)");
+    }
+    out.push_back(x);
+  }
+  if (out.size() < min_count) {
+    throw UsageError("option --" + option + ": need at least " + std::to_string(min_count) + " numbers, got '" + text + "'");
+  }
+  return out;
+}
+
 enum class Source { default_value, scenario, command_line };
 
 inline const char* source_name(Source s) {
