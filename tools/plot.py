@@ -1,0 +1,549 @@
+#!/usr/bin/python3
+"""Draws the exercise report's figures from an app's output folder.
+
+Usage: tools/plot.py OUT_DIR [--to FIG_DIR] [--format png|pdf]
+
+OUT_DIR is a folder written by ex1_random, ex2_spring, ex3_micro or ex4_macro; the app is taken
+from summary.json's "app" key and the parts drawn are the ones its "results" hold. Columns are
+found by the names in the CSV headers ("t [time],E_k [energy],..."), never by position, and every
+axis carries the unit given there. Figures go to FIG_DIR (default OUT_DIR/plots).
+
+Exit codes: 0 figures written; 1 the folder is not an app's output (no summary.json, unknown
+app, a CSV missing or without a needed column); 2 bad arguments.
+"""
+
+import argparse
+import json
+import math
+import os
+import re
+import sys
+
+try:
+    import matplotlib
+    matplotlib.use("Agg")  # files only, never a window
+    import matplotlib.pyplot as plt
+    import numpy as np
+except ImportError as error:  # pragma: no cover - depends on the interpreter
+    sys.stderr.write("plot.py: needs matplotlib and numpy (%s); Debian: apt-get install "
+                     "python3-matplotlib python3-numpy, and run it with /usr/bin/python3\n" % error)
+    sys.exit(1)
+
+
+class PlotError(Exception):
+    """An output folder that cannot be drawn; reported on stderr with exit code 1."""
+
+
+# ---- reading --------------------------------------------------------------------------------------
+
+HEADER_CELL = re.compile(r"^\s*(.*?)\s*\[(.*)\]\s*$")
+
+
+class Table:
+    """One CSV file: its columns by name, each with the unit from the header."""
+
+    def __init__(self, path):
+        self.path = path
+        self.name = os.path.basename(path)
+        with open(path, "r", encoding="utf-8") as f:
+            header = f.readline().strip()
+        if not header:
+            raise PlotError("%s is empty" % path)
+        self.names, self.units = [], {}
+        for cell in header.split(","):
+            m = HEADER_CELL.match(cell)
+            name, unit = (m.group(1), m.group(2)) if m else (cell.strip(), "")
+            self.names.append(name)
+            self.units[name] = unit
+        data = np.genfromtxt(path, delimiter=",", skip_header=1, dtype=float)
+        data = np.atleast_2d(data) if data.size else np.empty((0, len(self.names)))
+        if data.shape[1] != len(self.names):
+            raise PlotError("%s: %d columns in the header but %d in the rows"
+                            % (path, len(self.names), data.shape[1]))
+        if data.shape[0] == 0:
+            raise PlotError("%s has a header but no rows" % path)
+        self.columns = {n: data[:, i] for i, n in enumerate(self.names)}
+
+    def has(self, name):
+        return name in self.columns
+
+    def __getitem__(self, name):
+        if name not in self.columns:
+            raise PlotError("%s has no column '%s' (it has: %s)" % (self.path, name, ", ".join(self.names)))
+        return self.columns[name]
+
+    def unit(self, name):
+        self[name]
+        return self.units[name]
+
+
+# ---- labels and style -----------------------------------------------------------------------------
+
+# How a column name is written on an axis or in a legend; unknown names are shown as they are.
+SYMBOLS = {
+    "t": "time $t$",
+    "E_k": "$E_\\mathrm{k}$", "E_p": "$E_\\mathrm{p}$", "E_spring": "$E_\\mathrm{spring}$",
+    "E_tot": "$E_\\mathrm{tot}$", "E_internal": "$E_\\mathrm{internal}$ (part of $E_\\mathrm{k}$)",
+    "x_cm": "$x_\\mathrm{cm}$", "y_cm": "$y_\\mathrm{cm}$",
+    "vx_cm": "centre-of-mass velocity $v_{x,\\mathrm{cm}}$", "vy_cm": "$v_{y,\\mathrm{cm}}$",
+    "spring_length": "spring length $|\\mathbf{x}_1-\\mathbf{x}_2|$",
+    "angular_velocity": "angular velocity $\\omega$",
+    "angular_momentum": "angular momentum $\\mathfrak{L}$",
+    "angular_momentum_half_step": "$\\mathfrak{L}$ from half-step velocities",
+    "dt": "time step $\\Delta t$",
+    "energy_variation_per_oscillation": "relative energy variation per oscillation",
+    "decay_time_numeric": "decay time to 10 % amplitude",
+}
+
+COLOURS = {"E_k": "tab:blue", "E_p": "tab:green", "E_spring": "tab:orange", "E_tot": "black",
+           "E_internal": "tab:red"}
+
+
+def nice_unit(unit):
+    """'mass length^2/time' -> 'mass length$^2$/time'; '1' (dimensionless) stays '1'."""
+    return re.sub(r"\^(-?\d+)", r"$^{\1}$", unit)
+
+
+def symbol(name):
+    m = re.match(r"^([xy])(\d+)$", name)
+    if m:
+        return "$%s_%s$" % m.groups()
+    return SYMBOLS.get(name, name.replace("_", " "))
+
+
+def axis_label(table, name, text=None):
+    return "%s [%s]" % (text or symbol(name), nice_unit(table.unit(name)))
+
+
+def style():
+    plt.rcParams.update({
+        "figure.figsize": (7.0, 4.3), "figure.dpi": 100, "savefig.dpi": 120,
+        "axes.grid": True, "grid.alpha": 0.3, "axes.titlesize": 11, "axes.labelsize": 10,
+        "legend.fontsize": 9, "legend.framealpha": 0.9, "lines.linewidth": 1.5,
+        "axes.formatter.useoffset": False, "axes.formatter.limits": (-4, 5),
+    })
+
+
+def fmt(value, digits=4):
+    return "%.*g" % (digits, value)
+
+
+def reading(value, scale):
+    """A value at t = 0 for a legend; rounding noise (1e-28 next to 800) reads as 0."""
+    return "0" if abs(value) <= 1e-12 * scale else fmt(value)
+
+
+def start_at_zero(ax, t):
+    """Time axes begin at t = 0 so that the readings there are the initial conditions."""
+    ax.set_xlim(0.0, float(np.max(t)) if np.max(t) > 0 else 1.0)
+
+
+def keep_flat_lines_flat(ax, values):
+    """A quantity constant to rounding would otherwise fill the axis with its 1e-15 wiggles."""
+    lo, hi = float(np.min(values)), float(np.max(values))
+    scale = max(abs(lo), abs(hi), 1e-300)
+    if hi - lo < 1e-3 * scale:
+        mid = 0.5 * (lo + hi)
+        ax.set_ylim(mid - 0.05 * scale, mid + 0.05 * scale)
+
+
+class Figures:
+    """Where figures go, and the list of what was written."""
+
+    def __init__(self, out_dir, fig_dir, fmt_):
+        self.out_dir, self.fig_dir, self.format = out_dir, fig_dir, fmt_
+        self.written = []
+
+    def save(self, fig, stem):
+        os.makedirs(self.fig_dir, exist_ok=True)
+        path = os.path.join(self.fig_dir, "%s.%s" % (stem, self.format))
+        fig.tight_layout()
+        fig.savefig(path)
+        plt.close(fig)
+        self.written.append(path)
+
+
+# ---- figure kinds ---------------------------------------------------------------------------------
+
+def plot_energies(figs, table, stem, title):
+    """E_k, E_p, E_spring and E_tot (and E_internal where the CSV has it) against time."""
+    t = table["t"]
+    fig, ax = plt.subplots()
+    names = [n for n in ("E_k", "E_p", "E_spring", "E_tot") if table.has(n)]
+    if not names:
+        raise PlotError("%s has none of the columns E_k, E_p, E_spring, E_tot" % table.path)
+    scale = max(float(np.max(np.abs(table[n]))) for n in names)
+    for n in names + (["E_internal"] if table.has("E_internal") else []):
+        ax.plot(t, table[n], color=COLOURS[n], ls="--" if n == "E_internal" else "-",
+                label="%s  (t = 0: %s)" % (symbol(n), reading(table[n][0], scale)))
+    ax.set_xlabel(axis_label(table, "t"))
+    ax.set_ylabel(axis_label(table, names[0], "energy"))
+    start_at_zero(ax, t)
+    ax.set_title(title)
+    ax.legend(loc="best")
+    figs.save(fig, stem)
+
+
+def plot_friction(figs, table, friction, stem, title, g=None):
+    """vx_cm against time with the fitted straight line over the fit interval; mu in the legend."""
+    t, vx = table["t"], table["vx_cm"]
+    fig, ax = plt.subplots()
+    ax.plot(t, vx, color="tab:blue", label="%s  (t = 0: %s)" % (symbol("vx_cm"), fmt(vx[0])))
+    t0, t1 = friction.get("t_begin"), friction.get("t_end")
+    if t0 is not None and t1 is not None and t1 > t0:
+        tt = np.array([t0, t1])
+        mu, err = friction["mu"], friction.get("mu_error", float("nan"))
+        label = "fit $v = %s %s %s\\,t$ over t = %s to %s\n$\\mu$ = %s $\\pm$ %s" % (
+            fmt(friction["intercept"]), "-" if friction["slope"] < 0 else "+", fmt(abs(friction["slope"])),
+            fmt(t0, 3), fmt(t1, 3), fmt(mu, 3), fmt(err, 2))
+        label += ", $R^2$ = %s" % fmt(friction.get("r_squared", float("nan")), 3)
+        if g is not None:
+            label += ", g = %s" % fmt(g)
+        if not friction.get("trusted", True):
+            label += "\nnot trusted: %s" % friction.get("verdict", "")
+        ax.plot(tt, friction["intercept"] + friction["slope"] * tt, color="tab:red", ls="--", lw=2, label=label)
+        ax.axvspan(t0, t1, color="tab:red", alpha=0.06, lw=0)
+    ax.set_xlabel(axis_label(table, "t"))
+    ax.set_ylabel(axis_label(table, "vx_cm"))
+    start_at_zero(ax, t)
+    # Headroom above the curve for the legend, which would otherwise sit on the data.
+    lo, hi = float(np.min(vx)), float(np.max(vx))
+    span = hi - lo if hi > lo else max(abs(hi), 1.0) * 0.1
+    ax.set_ylim(lo - 0.05 * span, hi + 0.9 * span)
+    ax.set_title(title)
+    ax.legend(loc="upper right", fontsize=8)
+    figs.save(fig, stem)
+
+
+def particle_indices(table):
+    return sorted({int(m.group(1)) for n in table.names for m in [re.match(r"^x(\d+)$", n)]
+                   if m and table.has("y%s" % m.group(1))})
+
+
+def plot_paths(figs, table, stem, title, closed=True):
+    """The particles' paths in the plane, with the start (and the triangle at t = 0) marked."""
+    ids = particle_indices(table)
+    if not ids:
+        raise PlotError("%s has no x1,y1,... columns" % table.path)
+    fig, ax = plt.subplots(figsize=(6.2, 6.0))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, i in enumerate(ids):
+        x, y = table["x%d" % i], table["y%d" % i]
+        c = colours[k % len(colours)]
+        ax.plot(x, y, color=c, lw=1.0, label="particle %d, starts at (%s, %s)" % (i, fmt(x[0], 3), fmt(y[0], 3)))
+        ax.plot(x[0], y[0], "o", color=c, ms=7)
+        ax.plot(x[-1], y[-1], "s", color=c, ms=6, mfc="white")
+    if closed and len(ids) > 2:
+        xs = [table["x%d" % i][0] for i in ids] + [table["x%d" % ids[0]][0]]
+        ys = [table["y%d" % i][0] for i in ids] + [table["y%d" % ids[0]][0]]
+        ax.plot(xs, ys, color="grey", lw=0.8, ls=":", label="lines between the particles at t = 0")
+    ax.plot([], [], "ko", ms=6, label="start (t = 0)")
+    ax.plot([], [], "ks", ms=6, mfc="white", label="end (t = %s)" % fmt(table["t"][-1]))
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [%s]" % nice_unit(table.unit("x%d" % ids[0])))
+    ax.set_ylabel("y [%s]" % nice_unit(table.unit("y%d" % ids[0])))
+    ax.set_title(title)
+    ax.legend(loc="best", fontsize=8)
+    figs.save(fig, stem)
+
+
+def plot_positions_vs_time(figs, table, stem, title):
+    """Motion along a line: every coordinate that changes against time, plus the spring length."""
+    t = table["t"]
+    fig, ax = plt.subplots()
+    still = []
+    for i in particle_indices(table):
+        for axis in ("x", "y"):
+            n = "%s%d" % (axis, i)
+            v = table[n]
+            if np.ptp(v) > 1e-12 * max(1.0, np.max(np.abs(v))):
+                ax.plot(t, v, label="%s  (t = 0: %s)" % (symbol(n), fmt(v[0])))
+            else:
+                still.append("%s = %s" % (symbol(n), fmt(v[0])))
+    if table.has("spring_length"):
+        ax.plot(t, table["spring_length"], color="black", ls="--", lw=1.2,
+                label="%s  (t = 0: %s)" % (symbol("spring_length"), fmt(table["spring_length"][0])))
+    if still:
+        ax.plot([], [], " ", label="constant: " + ", ".join(still))
+    ax.set_xlabel(axis_label(table, "t"))
+    ax.set_ylabel("position, length [%s]" % nice_unit(table.unit("x%d" % particle_indices(table)[0])))
+    start_at_zero(ax, t)
+    ax.set_title(title)
+    ax.legend(loc="best", fontsize=8)
+    figs.save(fig, stem)
+
+
+# ---- apps -----------------------------------------------------------------------------------------
+
+def need(out_dir, names):
+    """The tables named, read only after checking that every one of them exists."""
+    missing = [n for n in names if not os.path.isfile(os.path.join(out_dir, n))]
+    if missing:
+        raise PlotError("%s: missing %s" % (out_dir, ", ".join(missing)))
+    return {n: Table(os.path.join(out_dir, n)) for n in names}
+
+
+def draw_ex1(figs, summary):
+    csv = summary.get("results", {}).get("csv", "ex1_positions.csv")
+    table = need(figs.out_dir, [csv])[csv]
+    p = summary.get("parameters", {})
+    plot_paths(figs, table, "ex1_paths",
+               "Exercise 1: random walk of %d particles (dt = %s, %d steps)"
+               % (len(particle_indices(table)), fmt(p.get("dt", float("nan"))), len(table["t"]) - 1))
+    if table.has("E_k"):
+        fig, ax = plt.subplots()
+        ax.plot(table["t"], table["E_k"], color=COLOURS["E_k"],
+                label="%s  (t = 0: %s)" % (symbol("E_k"), fmt(table["E_k"][0])))
+        ax.set_xlabel(axis_label(table, "t"))
+        ax.set_ylabel(axis_label(table, "E_k", "kinetic energy"))
+        start_at_zero(ax, table["t"])
+        ax.set_title("Exercise 1: kinetic energy under the random force and drag")
+        ax.legend(loc="best")
+        figs.save(fig, "ex1_kinetic_energy")
+
+
+def draw_ex2(figs, summary):
+    results = summary.get("results", {})
+    p = summary.get("parameters", {})
+    parts = [k for k in "abcd" if k in results]
+    if not parts:
+        raise PlotError("%s/summary.json has no results for parts a-d" % figs.out_dir)
+    names = {"a": [results.get("a", {}).get("csv", "a_motion.csv")],
+             "b": [results.get("b", {}).get("csv", "b_energy.csv")],
+             "c": [results.get("c", {}).get("csv", "c_damped.csv"),
+                   results.get("c", {}).get("decay_csv", "c_decay.csv")],
+             "d": [results.get("d", {}).get("csv", "d_rotation.csv")]}
+    if "b" in results:
+        for integrator, r in sorted(results["b"].get("largest_dt_under_tolerance", {}).items()):
+            names["b"].append(r.get("csv", "b_dt_sweep_%s.csv" % integrator))
+    tables = need(figs.out_dir, [n for k in parts for n in names[k]])
+    dt = fmt(p.get("dt", float("nan")))
+
+    if "a" in parts:
+        plot_positions_vs_time(figs, tables[names["a"][0]], "ex2_a_motion",
+                               "Exercise 2 a): two particles released at rest (dt = %s)" % dt)
+    if "b" in parts:
+        b = results["b"]
+        plot_energies(figs, tables[names["b"][0]], "ex2_b_energy",
+                      "Exercise 2 b): energies, undamped ($\\kappa_d$ = 0, dt = %s)" % dt)
+        fig, ax = plt.subplots()
+        markers = {"leapfrog": "o", "euler": "s"}
+        any_sweep = None
+        for integrator, r in sorted(b.get("largest_dt_under_tolerance", {}).items()):
+            table = tables[r.get("csv", "b_dt_sweep_%s.csv" % integrator)]
+            any_sweep = table
+            x, y = table["dt"], table["energy_variation_per_oscillation"]
+            ok = np.isfinite(y) & (y > 0)
+            pretty = {"leapfrog": "leap-frog", "euler": "explicit Euler"}.get(integrator, integrator.replace("_", " "))
+            line, = ax.loglog(x[ok], y[ok], marker=markers.get(integrator, "^"), ms=4, label=pretty)
+            if np.any(~np.isfinite(y)):
+                first = float(np.min(x[~np.isfinite(y)]))
+                ax.axvline(first, color=line.get_color(), ls=":", lw=1)
+                ax.annotate("%s: energy diverges\nfrom dt = %s " % (pretty, fmt(first, 3)),
+                            (first, 0.03), xycoords=("data", "axes fraction"), ha="right", va="bottom",
+                            color=line.get_color(), fontsize=8)
+            if "largest_dt" in r:
+                ax.plot(r["largest_dt"], b.get("tolerance", 0.01), marker="*", ms=14, color=line.get_color(),
+                        mec="black", ls="none",
+                        label="largest dt under tolerance, %s: %s" % (pretty, fmt(r["largest_dt"], 3)))
+        if "tolerance" in b:
+            ax.axhline(b["tolerance"], color="tab:red", ls="--", lw=1,
+                       label="tolerance %s %% per oscillation" % fmt(100 * b["tolerance"]))
+        ax.set_xlabel(axis_label(any_sweep, "dt"))
+        ax.set_ylabel(axis_label(any_sweep, "energy_variation_per_oscillation"))
+        ax.set_title("Exercise 2 b): energy variation per oscillation against dt")
+        # Below the axes: inside, it would cover Euler's curve or the leap-frog line.
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, fontsize=8)
+        fig.set_size_inches(7.0, 5.4)
+        figs.save(fig, "ex2_b_dt_sweep")
+    if "c" in parts:
+        c = results["c"]
+        damped = tables[names["c"][0]]
+        plot_energies(figs, damped, "ex2_c_energy",
+                      "Exercise 2 c): energies, damped ($\\kappa_d$ = %s, dt = %s)"
+                      % (fmt(c.get("kd", p.get("damped_kd", float("nan")))), dt))
+        if damped.has("spring_length"):
+            t, r = damped["t"], damped["spring_length"] - p.get("L", 1.0)
+            fig, ax = plt.subplots()
+            ax.plot(t, r, color="tab:blue", label="$r = |\\mathbf{x}_1-\\mathbf{x}_2| - L$  (t = 0: %s)" % fmt(r[0]))
+            if "decay_rate_analytic" in c:
+                env = abs(r[0]) * np.exp(-c["decay_rate_analytic"] * t)
+                ax.plot(t, env, color="grey", ls="--", lw=1, label="$\\pm |r_0| e^{-(\\kappa_d/m) t}$ (analytic)")
+                ax.plot(t, -env, color="grey", ls="--", lw=1)
+            frac = c.get("fraction", 0.1)
+            ax.axhline(frac * abs(r[0]), color="tab:red", lw=0.8, ls=":")
+            ax.axhline(-frac * abs(r[0]), color="tab:red", lw=0.8, ls=":",
+                       label="%s %% of the initial amplitude" % fmt(100 * frac))
+            by_dt = [e for e in c.get("by_dt", []) if abs(e.get("dt", -1) - p.get("dt", -2)) < 1e-12]
+            if by_dt:
+                ax.axvline(by_dt[0]["decay_time"], color="tab:red", lw=1,
+                           label="decay time %s (analytic %s)" % (fmt(by_dt[0]["decay_time"]),
+                                                                 fmt(c.get("decay_time_analytic", float("nan")))))
+            ax.set_xlabel(axis_label(damped, "t"))
+            ax.set_ylabel("spring extension $r$ [%s]" % nice_unit(damped.unit("spring_length")))
+            start_at_zero(ax, t)
+            ax.set_title("Exercise 2 c): amplitude decay ($\\kappa_d$ = %s, dt = %s)" % (fmt(c.get("kd", 0)), dt))
+            ax.legend(loc="upper right", fontsize=8)
+            figs.save(fig, "ex2_c_amplitude")
+        decay = tables[names["c"][1]]
+        fig, ax = plt.subplots()
+        ax.semilogx(decay["dt"], decay["decay_time_numeric"], "o-", color="tab:blue", label="leap-frog, numeric")
+        analytic = decay["decay_time_analytic"][0] if decay.has("decay_time_analytic") else c.get("decay_time_analytic")
+        if analytic is not None:
+            ax.axhline(analytic, color="black", ls="--", lw=1,
+                       label="analytic $\\ln(10)\\, m/\\kappa_d$ = %s" % fmt(analytic))
+        if decay.has("relative_error"):
+            for x, y, e in zip(decay["dt"], decay["decay_time_numeric"], decay["relative_error"]):
+                ax.annotate("%+.2g %%" % (100 * e), (x, y), textcoords="offset points", xytext=(-4, -13),
+                            ha="right" if x == np.max(decay["dt"]) else "left", fontsize=7)
+            ax.plot([], [], " ", label="labels: relative error against the analytic time")
+        ax.margins(x=0.08, y=0.12)
+        ax.set_xlabel(axis_label(decay, "dt"))
+        ax.set_ylabel(axis_label(decay, "decay_time_numeric"))
+        ax.set_title("Exercise 2 c): time to 10 % amplitude against dt")
+        ax.legend(loc="lower left")
+        figs.save(fig, "ex2_c_decay_times")
+    if "d" in parts:
+        d = results["d"]
+        rot = tables[names["d"][0]]
+        t = rot["t"]
+        fig, ax = plt.subplots()
+        l1, = ax.plot(t, rot["spring_length"], color="tab:blue",
+                      label="%s  (t = 0: %s)" % (symbol("spring_length"), fmt(rot["spring_length"][0])))
+        handles = [l1]
+        if "equilibrium_length_numeric" in d:
+            handles.append(ax.axhline(d["equilibrium_length_numeric"], color="tab:blue", ls=":", lw=1,
+                                      label="equilibrium length %s" % fmt(d["equilibrium_length_numeric"])))
+        if "L" in p:
+            handles.append(ax.axhline(p["L"], color="grey", ls="--", lw=1, label="rest length L = %s" % fmt(p["L"])))
+        ax.set_xlabel(axis_label(rot, "t"))
+        ax.set_ylabel(axis_label(rot, "spring_length"), color="tab:blue")
+        ax.tick_params(axis="y", colors="tab:blue")
+        ax2 = ax.twinx()
+        ax2.grid(False)
+        l2, = ax2.plot(t, rot["angular_velocity"], color="tab:orange",
+                       label="%s  (t = 0: %s)" % (symbol("angular_velocity"), fmt(rot["angular_velocity"][0])))
+        handles.insert(1, l2)
+        ax2.set_ylabel(axis_label(rot, "angular_velocity"), color="tab:orange")
+        ax2.tick_params(axis="y", colors="tab:orange")
+        # Both axes from 0, with headroom above the curves for the legend.
+        ax.set_ylim(0, 1.4 * float(np.max(rot["spring_length"])))
+        ax2.set_ylim(0, 1.4 * float(np.max(rot["angular_velocity"])))
+        start_at_zero(ax, t)
+        ax.set_title("Exercise 2 d): rotating spring, length and angular velocity")
+        ax.legend(handles=handles, loc="upper center", ncol=2, fontsize=8)
+        figs.save(fig, "ex2_d_length_omega")
+
+        fig, ax = plt.subplots()
+        ax.plot(t, rot["angular_momentum"], color="tab:purple",
+                label="%s (synchronised velocities, t = 0: %s)" % (symbol("angular_momentum"),
+                                                                     fmt(rot["angular_momentum"][0])))
+        values = rot["angular_momentum"]
+        if rot.has("angular_momentum_half_step"):
+            ax.plot(t, rot["angular_momentum_half_step"], color="tab:green", ls="--", label=symbol("angular_momentum_half_step"))
+            values = np.concatenate([values, rot["angular_momentum_half_step"]])
+        if "angular_momentum_relative_variation" in d:
+            ax.plot([], [], " ", label="relative variation %s" % fmt(d["angular_momentum_relative_variation"], 2))
+        keep_flat_lines_flat(ax, values)
+        ax.set_xlabel(axis_label(rot, "t"))
+        ax.set_ylabel(axis_label(rot, "angular_momentum", "angular momentum $\\mathfrak{L}$"))
+        start_at_zero(ax, t)
+        ax.set_title("Exercise 2 d): angular momentum about the centre of mass")
+        ax.legend(loc="lower right", fontsize=8)
+        figs.save(fig, "ex2_d_angular_momentum")
+
+
+def slide_settings(summary, part):
+    s = dict(summary.get("parameters", {}))
+    s.update(part.get("settings", {}))
+    return s
+
+
+def draw_slide(figs, table, result, settings, stem, title):
+    label = "v0 = %s, $\\kappa_s$ = %s, $\\kappa_d$ = %s, g = %s, dt = %s" % tuple(
+        fmt(settings.get(k, float("nan"))) for k in ("v0", "ks", "kd", "g", "dt"))
+    plot_energies(figs, table, stem + "_energy", "%s: energies\n%s" % (title, label))
+    if "friction" in result:
+        plot_friction(figs, table, result["friction"], stem + "_vx_cm",
+                      "%s: $v_{x,\\mathrm{cm}}$ and friction fit\n%s" % (title, label))
+
+
+def draw_ex3(figs, summary):
+    results = summary.get("results", {})
+    if results.get("mode") == "sweep" or "by_v0" in results:
+        csv = results.get("csv", "sweep.csv")
+        table = need(figs.out_dir, [csv])[csv]
+        fig, ax = plt.subplots()
+        ax.plot(table["v0"], table["mu"], "o", color="tab:blue", alpha=0.4, ms=4, label="one surface (seed)")
+        by = results.get("by_v0", [])
+        if by:
+            ax.errorbar([e["v0"] for e in by], [e["mu_mean"] for e in by], yerr=[e["mu_mean_error"] for e in by],
+                        fmt="s", color="black", capsize=4, label="mean $\\pm$ its standard error")
+        vd = results.get("velocity_dependence", {})
+        if "slope_dmu_dv0" in vd:
+            ax.plot([], [], " ", label="d$\\mu$/d$v_0$ = %s, 95 %% CI [%s, %s]" % (
+                fmt(vd["slope_dmu_dv0"], 2), fmt(vd["ci95"][0], 2), fmt(vd["ci95"][1], 2)))
+        ax.set_xlabel(axis_label(table, "v0", "initial velocity $v_0$"))
+        ax.set_ylabel(axis_label(table, "mu", "friction coefficient $\\mu$"))
+        ax.set_ylim(0, None)
+        ax.set_title("Exercise 3: friction coefficient against initial velocity")
+        ax.legend(loc="best", fontsize=8)
+        figs.save(fig, "ex3_mu_vs_v0")
+        return
+    csv = results.get("csv", "ex3.csv")
+    table = need(figs.out_dir, [csv])[csv]
+    settings = slide_settings(summary, results)
+    draw_slide(figs, table, results, settings, "ex3", "Exercise 3 (microscopic object)")
+
+
+def draw_ex4(figs, summary):
+    results = summary.get("results", {})
+    parts = [k for k in "abc" if k in results]
+    if not parts:
+        raise PlotError("%s/summary.json has no results for parts a-c" % figs.out_dir)
+    names = {k: results[k].get("csv", "%s.csv" % k) for k in parts}
+    tables = need(figs.out_dir, list(names.values()))
+    what = {"a": "damped", "b": "stiff", "c": "dropped and spinning"}
+    for k in parts:
+        draw_slide(figs, tables[names[k]], results[k], slide_settings(summary, results[k]), "ex4_%s" % k,
+                   "Exercise 4 %s), macroscopic, %s" % (k, what[k]))
+
+
+DRAWERS = {"ex1_random": draw_ex1, "ex2_spring": draw_ex2, "ex3_micro": draw_ex3, "ex4_macro": draw_ex4}
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(
+        prog="plot.py", description="Draw the exercise report's figures from an app's output folder.")
+    parser.add_argument("out_dir", metavar="OUT_DIR", help="folder an app wrote (with summary.json)")
+    parser.add_argument("--to", dest="fig_dir", metavar="FIG_DIR", help="where figures go (default OUT_DIR/plots)")
+    parser.add_argument("--format", choices=("png", "pdf"), default="png", help="file format (default png)")
+    args = parser.parse_args(argv)  # exits 2 on bad arguments
+    try:
+        if not os.path.isdir(args.out_dir):
+            raise PlotError("%s is not a folder" % args.out_dir)
+        summary_path = os.path.join(args.out_dir, "summary.json")
+        if not os.path.isfile(summary_path):
+            raise PlotError("%s has no summary.json; is it an app's output folder (e.g. build/out/ex2_spring)?"
+                            % args.out_dir)
+        try:
+            with open(summary_path, "r", encoding="utf-8") as f:
+                summary = json.load(f)
+        except ValueError as error:
+            raise PlotError("%s is not valid JSON: %s" % (summary_path, error))
+        app = summary.get("app") if isinstance(summary, dict) else None
+        if app not in DRAWERS:
+            raise PlotError("%s: app %r is not one this tool draws (%s)" % (summary_path, app, ", ".join(DRAWERS)))
+        style()
+        figs = Figures(args.out_dir, args.fig_dir or os.path.join(args.out_dir, "plots"), args.format)
+        DRAWERS[app](figs, summary)
+    except (PlotError, OSError) as error:
+        sys.stderr.write("plot.py: error: %s\n" % error)
+        return 1
+    for path in figs.written:
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
