@@ -36,6 +36,7 @@ endif()
 # App-level tests: run each app on a short scenario and check its summary.json.
 if(SPRINGS_BUILD_APPS)
   add_subdirectory(apps)
+  add_subdirectory(tools)
 endif()
 
 # The installed package works from a separate project through find_package(springs).
