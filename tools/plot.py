@@ -179,8 +179,13 @@ def plot_energies(figs, table, stem, title):
     ax.set_xlabel(axis_label(table, "t"))
     ax.set_ylabel(axis_label(table, names[0], "energy"))
     start_at_zero(ax, t)
+    # Headroom above the highest curve (usually E_tot) for the legend.
+    shown = np.concatenate([table[n] for n in names])
+    lo, hi = float(np.min(shown)), float(np.max(shown))
+    span = hi - lo if hi > lo else max(abs(hi), 1.0)
+    ax.set_ylim(lo - 0.05 * span, hi + 0.4 * span)
     ax.set_title(title)
-    ax.legend(loc="best")
+    ax.legend(loc="upper right", ncol=2, fontsize=8)
     figs.save(fig, stem)
 
 
