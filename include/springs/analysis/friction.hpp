@@ -3,6 +3,8 @@
 /// The friction coefficient from the centre-of-mass velocity (exercise 3e), and the straight-line
 /// least-squares fit with its uncertainties that it and the velocity sweep rest on.
 
+#include <springs/io/format.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -149,9 +151,9 @@ inline FrictionFit estimate_friction(const std::vector<double>& t, const std::ve
   } else if (r.t_end - r.t_begin < criteria.min_duration) {
     r.verdict = "sliding phase too short; lengthen the surface with --circles";
   } else if (r.fit.r_squared < criteria.min_r_squared) {
-    r.verdict = "vx_cm(t) is not close to a straight line (R^2 below " + std::to_string(criteria.min_r_squared) + ")";
+    r.verdict = "vx_cm(t) is not close to a straight line (R^2 below " + io::format_number(criteria.min_r_squared) + ")";
   } else if (!(r.mu_error <= criteria.max_relative_error * std::abs(r.mu))) {
-    r.verdict = "mu too uncertain (error above " + std::to_string(criteria.max_relative_error * 100) + " % of mu)";
+    r.verdict = "mu too uncertain (error above " + io::format_number(criteria.max_relative_error * 100) + " % of mu)";
   } else {
     r.trusted = true;
     r.verdict = "ok";
