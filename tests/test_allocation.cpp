@@ -1,0 +1,95 @@
+// No heap allocation inside the step loop: every integrator steps the ex3 scene (springs,
+// gravity, circle collisions) and the ex1 scene (random force, drag) with operator new counted.
+#include <springs/integrators/integrator.hpp>
+#include <springs/scenes/sliding_object.hpp>
+#include <springs/scenes/three_particles.hpp>
+#include <springs/simulation.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+namespace {
+std::atomic<long> allocations{0};
+std::atomic<bool> counting{false};
+}  // namespace
+
+// Replacements of the global allocation functions for this test executable: they count while
+// `counting` is set and otherwise behave as the standard ones.
+void* operator new(std::size_t size) {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace springs;
+
+namespace {
+
+/// Allocations made by `steps` steps of `integrator` after start().
+template <class M, class I>
+long allocations_in_steps(M& model, I& integrator, double dt, int steps) {
+  integrator.start(model, dt);
+  integrator.step(model, dt);  // a first step may size scratch buffers lazily: not counted
+  allocations = 0;
+  counting = true;
+  for (int n = 0; n < steps; ++n) integrator.step(model, dt);
+  counting = false;
+  return allocations.load();
+}
+
+}  // namespace
+
+TEST_CASE("The step loop does not allocate, for every integrator and scene", "[allocation]") {
+  // The counter itself works: a vector allocates once.
+  allocations = 0;
+  counting = true;
+  { std::vector<double> probe(10); }
+  counting = false;
+  REQUIRE(allocations.load() == 1);
+  for (const auto& name : integrator_names()) {
+    INFO("integrator " << name);
+    with_integrator(parse_integrator(name), [&](auto integrator) {
+      scenes::SlidingObjectDefinition slide;
+      auto sliding = scenes::make_sliding_object(slide);
+      CHECK(allocations_in_steps(sliding, integrator, 1e-3, 500) == 0);
+      auto three = scenes::make_three_particles({});
+      auto fresh = integrator;
+      CHECK(allocations_in_steps(three, fresh, 0.1, 500) == 0);
+      return 0;
+    });
+  }
+}
+
+TEST_CASE("The run loop with a sampling observer does not allocate per step", "[allocation]") {
+  auto model = scenes::make_sliding_object({});
+  LeapFrog integrator;
+  RunSettings rs;
+  rs.dt = 1e-3;
+  rs.steps = 2000;
+  rs.sample_every = 10;
+  long during = -1;
+  double energy = 0.0;
+  run_synchronized(model, integrator, rs, [&](long n, double, const Matrix2& v) {
+    if (n == 10) {  // start counting after the first samples
+      allocations = 0;
+      counting = true;
+    }
+    energy += model.energies(v).total();
+    if (n == rs.steps) {
+      counting = false;
+      during = allocations.load();
+    }
+    return true;
+  });
+  CHECK(during == 0);
+  CHECK(energy != 0.0);
+}
