@@ -25,6 +25,12 @@ endfunction()
 set(S ${PROJECT_SOURCE_DIR}/scenarios)
 
 # ---- ex1 ------------------------------------------------------------------------------------------
+# The measured velocity variance against the stationary Ornstein-Uhlenbeck value: the second half
+# of the run spans 7.5 velocity correlation times m/c = 10 for 3 particles x 2 components, about 45
+# independent samples, so the estimate scatters by sqrt(2/45) = 21 %; allow 50 % (2.4 sigma).
+# The normal reading drifts at mean force / drag = 0.25/0.1 = 2.5; over the second half of 3000
+# steps (15 correlation times, 45 samples) its mean scatters by sqrt(0.126/45) = 0.053, with
+# Var(v) = 0.126 from the same formula for sigma = 0.5: allow 0.25 (5 sigma).
 springs_app_test(NAME ex1.default APP ex1_random
   CHECKS "s['status'] == 'completed'" "s['steps_taken'] == 1500" "s['parameters']['seed'] == '1'"
          "abs(s['results']['velocity_variance_second_half'] / s['results']['velocity_variance_stationary'] - 1) < 0.5")
@@ -32,7 +38,8 @@ springs_app_test(NAME ex1.scenario APP ex1_random ARGS --scenario ${S}/ex1_rando
   CHECKS "s['steps_taken'] == 200" "s['parameter_sources']['steps'] == 'command line'"
          "s['parameter_sources']['dt'] == 'scenario'")
 springs_app_test(NAME ex1.normal_drifts APP ex1_random ARGS --distribution normal --steps 3000
-  CHECKS "abs(s['results']['velocity_mean_second_half'][0] - 2.5) < 0.5")
+  CHECKS "abs(s['results']['velocity_mean_second_half'][0] - 2.5) < 0.25"
+         "abs(s['results']['velocity_mean_second_half'][1] - 2.5) < 0.25")
 springs_app_test(NAME ex1.bad_dt APP ex1_random ARGS --dt -1 EXPECT_CODE 2
   STDERR_REGEX "option --dt: value -1 is not allowed .allowed: .0, 10..\n" NO_OUTPUT)
 springs_app_test(NAME ex1.bad_choice APP ex1_random ARGS --distribution gauss EXPECT_CODE 2
