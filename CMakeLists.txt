@@ -21,6 +21,7 @@ endif()
 
 include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)  # std::thread, for the spring force's optional thread pool
 
 # ---- the library: header-only, Eigen only ----------------------------------------------------
 add_library(springs INTERFACE)
@@ -29,7 +30,7 @@ target_compile_features(springs INTERFACE cxx_std_17)
 target_include_directories(springs INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(springs INTERFACE Eigen3::Eigen)
+target_link_libraries(springs INTERFACE Eigen3::Eigen Threads::Threads)
 
 # ---- optional rendering -----------------------------------------------------------------------
 include(cmake/SpringsRender.cmake OPTIONAL)

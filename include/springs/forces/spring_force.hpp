@@ -1,47 +1,224 @@
 #pragma once
 /// \file spring_force.hpp
-/// The damped spring force of Eq. (5), accumulated over a CSR SpringList.
+/// The damped spring force of Eq. (5), accumulated over a CSR SpringList, optionally on threads.
 
+#include <springs/detail/thread_pool.hpp>
 #include <springs/energies.hpp>
 #include <springs/particle_system.hpp>
 #include <springs/spring_list.hpp>
 
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cassert>
 #include <cmath>
+#include <memory>
+#include <vector>
 
 namespace springs {
+
+namespace detail {
+
+/// Springs per chunk: the kernel gathers this many springs into small arrays, computes their
+/// forces in one vectorised pass (packed square roots and divides) and scatters them.
+constexpr int spring_chunk_size = 128;
+
+/// One chunk of springs, structure of arrays: separations r = x_a - x_b, relative velocities
+/// rdot = v_a - v_b, parameters, and the result c with f_ab = c r.
+template <int Dim>
+struct SpringChunk {
+  using Lane = Eigen::Array<double, spring_chunk_size, 1>;
+  Lane r[Dim];
+  Lane rdot[Dim];
+  Lane rest, ks, kd;
+  Lane c;
+  Lane length2_, rate_;  // scratch of compute()
+  Index from[spring_chunk_size];
+  Index to[spring_chunk_size];
+
+  /// Sets lane j to spring k between particles a and b.
+  void load(int j, Index a, Index b, Index k, const double* x, const double* v, const SpringList& list) {
+    for (int d = 0; d < Dim; ++d) {
+      r[d][j] = x[a * Dim + d] - x[b * Dim + d];
+      rdot[d][j] = v[a * Dim + d] - v[b * Dim + d];
+    }
+    rest[j] = list.rest_length[static_cast<std::size_t>(k)];
+    ks[j] = list.ks[static_cast<std::size_t>(k)];
+    kd[j] = list.kd[static_cast<std::size_t>(k)];
+    from[j] = a;
+    to[j] = b;
+  }
+
+  /// Lanes [0, n) rounded up to a multiple of 8 (one AVX-512 register), so the vectorised pass
+  /// has no scalar tail.
+  static int padded(int n) { return (n + 7) & ~7; }
+
+  /// Fills lanes [n, padded(n)) with a harmless unit spring, so the pass over them raises no
+  /// floating-point exception.
+  void pad(int n) {
+    for (int j = n; j < padded(n); ++j) {
+      for (int d = 0; d < Dim; ++d) r[d][j] = d == 0 ? 1.0 : 0.0;
+      for (int d = 0; d < Dim; ++d) rdot[d][j] = 0.0;
+      rest[j] = ks[j] = kd[j] = 0.0;
+    }
+  }
+
+  /// Eq. (5) per lane, with one square root and one divide:
+  ///   f_ab = -[ ks (|r| - L) + kd (rdot . r)/|r| ] r/|r|  =  c r,
+  ///   c = -[ ks (1 - L/|r|) + kd (rdot . r)/|r|^2 ].
+  /// Kept out of line: every spring, whichever thread or pass handles it, goes through this one
+  /// compiled loop, so the same inputs give the same bits.
+  /// Computes lanes [0, padded(n)); call pad(n) first.
+  [[gnu::noinline]] void compute(int n) {
+    const int m = padded(n);
+    auto length2 = length2_.head(m);
+    auto rate = rate_.head(m);
+    length2 = r[0].head(m).square();
+    rate = r[0].head(m) * rdot[0].head(m);
+    for (int d = 1; d < Dim; ++d) {
+      length2 += r[d].head(m).square();
+      rate += r[d].head(m) * rdot[d].head(m);
+    }
+    length2 = length2.sqrt().inverse();  // now 1/|r|
+    c.head(m) = -(ks.head(m) * (1.0 - rest.head(m) * length2) + kd.head(m) * rate * length2.square());
+  }
+
+  /// f_ab of lane j, component d.
+  double force(int j, int d) const { return c[j] * r[d][j]; }
+};
+
+/// How the springs are split over threads. Block t owns particles [first[t], first[t+1]) and
+/// the springs of their CSR rows, [offsets[first[t]], offsets[first[t+1]]); the blocks are cut
+/// so that each holds about the same number of springs. A spring whose second particle lies in a
+/// later block is "incoming" there: that block's thread adds -f_ab to its particle, the owner adds
+/// +f_ab to its own. So no two threads write the same row of f.
+struct SpringPartition {
+  std::vector<Index> first;                  ///< threads + 1 particle offsets
+  std::vector<std::vector<Index>> incoming;  ///< per block: springs from earlier blocks, ascending
+  std::vector<Index> incoming_from;          ///< first particle of each incoming spring, same order
+
+  // The list this partition was built from (see SpringForce::refresh).
+  const Index* offsets_data = nullptr;
+  const Index* other_data = nullptr;
+  std::size_t particle_count = 0;
+  std::size_t spring_count = 0;
+
+  bool built_for(const SpringList& list, int threads) const {
+    return static_cast<int>(first.size()) == threads + 1 && offsets_data == list.offsets.data() &&
+           other_data == list.other.data() && particle_count == list.offsets.size() &&
+           spring_count == list.other.size();
+  }
+
+  static SpringPartition build(const SpringList& list, int threads) {
+    SpringPartition p;
+    const Index n = list.particle_count();
+    const Index total = list.size();
+    p.first.assign(static_cast<std::size_t>(threads) + 1, n);
+    p.first[0] = 0;
+    Index a = 0;
+    for (int t = 1; t < threads; ++t) {
+      const Index target = total * t / threads;
+      while (a < n && list.offsets[static_cast<std::size_t>(a)] < target) ++a;
+      p.first[static_cast<std::size_t>(t)] = a;
+    }
+    p.incoming.assign(static_cast<std::size_t>(threads), {});
+    std::vector<std::vector<Index>> from(static_cast<std::size_t>(threads));
+    auto block_of = [&](Index i) {
+      return static_cast<std::size_t>(std::upper_bound(p.first.begin(), p.first.end(), i) - p.first.begin()) - 1;
+    };
+    for (Index i = 0; i < n; ++i) {
+      const std::size_t own = block_of(i);
+      for (Index k = list.offsets[static_cast<std::size_t>(i)]; k < list.offsets[static_cast<std::size_t>(i) + 1]; ++k) {
+        const std::size_t target = block_of(list.other[static_cast<std::size_t>(k)]);
+        if (target != own) {
+          p.incoming[target].push_back(k);
+          from[target].push_back(i);
+        }
+      }
+    }
+    p.incoming_from.clear();
+    for (auto& f : from) p.incoming_from.insert(p.incoming_from.end(), f.begin(), f.end());
+    p.offsets_data = list.offsets.data();
+    p.other_data = list.other.data();
+    p.particle_count = list.offsets.size();
+    p.spring_count = list.other.size();
+    return p;
+  }
+
+  /// Position of block t's first incoming spring in incoming_from.
+  std::size_t incoming_begin(std::size_t t) const {
+    std::size_t begin = 0;
+    for (std::size_t u = 0; u < t; ++u) begin += incoming[u].size();
+    return begin;
+  }
+};
+
+/// What SpringForce derives from its list and thread count: the partition and the thread pool.
+/// Copying gives an empty cache (the copy builds its own pool on first use).
+struct SpringForceCache {
+  SpringPartition partition;
+  std::unique_ptr<ThreadPool> pool;
+
+  SpringForceCache() = default;
+  SpringForceCache(const SpringForceCache&) {}
+  SpringForceCache& operator=(const SpringForceCache&) {
+    partition = SpringPartition{};
+    pool.reset();
+    return *this;
+  }
+  SpringForceCache(SpringForceCache&&) noexcept = default;
+  SpringForceCache& operator=(SpringForceCache&&) noexcept = default;
+};
+
+}  // namespace detail
 
 /// Damped Hooke springs, Eq. (5):
 ///   f_ab = -[ ks (|r| - L) + kd (rdot . r)/|r| ] r/|r|,   r = x_a - x_b,  rdot = v_a - v_b,
 /// and f_ba = -f_ab (Newton's third law). Energy 1/2 ks (|r| - L)^2 per spring.
 /// A spring of zero length has no direction: the force is then NaN and the run stops there.
+///
+/// Threads: with threads = 1 (the default, best below some 10^4 springs) accumulate() runs on the
+/// caller and needs nothing beyond `springs`. With threads > 1 it splits the springs into one block
+/// per thread (SpringPartition) and runs them on a persistent pool owned by this force; both are
+/// built on the first accumulate() and again whenever `threads` changes or `springs` is assigned a
+/// list of another size or storage. After editing the topology of `springs` in place (offsets,
+/// other) or copy-assigning a list of the same size, call refresh(). Rest lengths, ks and kd are
+/// read from `springs` every step, so they may be changed at any time.
+///
+/// Determinism: every spring's force comes from the same compiled loop, and each row of f
+/// receives its contributions in the same order (ascending spring index) whatever the thread
+/// count, so the result is bit-identical for 1, 2, ... threads (tests/test_spring_kernel.cpp).
 struct SpringForce {
-  SpringList springs;
+  SpringList springs;  ///< the springs (CSR), setup data
+  int threads = 1;     ///< threads that accumulate the force, >= 1 (1: the calling thread only)
+  mutable detail::SpringForceCache cache;  ///< derived from springs and threads; see refresh()
 
+  /// Rebuilds the thread partition from `springs` now (also done lazily, see above).
+  void refresh() const {
+    if (threads > 1) {
+      cache.partition = detail::SpringPartition::build(springs, threads);
+      if (!cache.pool || cache.pool->size() != threads) cache.pool = std::make_unique<detail::ThreadPool>(threads);
+    } else {
+      cache = detail::SpringForceCache{};
+    }
+  }
+
+  /// f += spring forces at the system's x and v. Allocates nothing once the cache is built.
   template <int Dim>
   void accumulate(const ParticleSystem<Dim>& s, Matrix<Dim>& f) const {
-    const Index n = springs.particle_count();
-    const Index* offsets = springs.offsets.data();
-    const Index* other = springs.other.data();
-    const double* rest = springs.rest_length.data();
-    const double* ks = springs.ks.data();
-    const double* kd = springs.kd.data();
-    for (Index a = 0; a < n; ++a) {
-      const Vector<Dim> xa = s.x.row(a);
-      const Vector<Dim> va = s.v.row(a);
-      Vector<Dim> fa = Vector<Dim>::Zero();
-      for (Index k = offsets[a]; k < offsets[a + 1]; ++k) {
-        const Index b = other[k];
-        const Vector<Dim> r = xa - s.x.row(b);
-        const Vector<Dim> rdot = va - s.v.row(b);
-        const double length = r.norm();
-        // magnitude/|r| so that f_ab = -(magnitude/|r|) r  [force/length]
-        const double scale = (ks[k] * (length - rest[k]) + kd[k] * rdot.dot(r) / length) / length;
-        const Vector<Dim> fab = -scale * r;
-        fa += fab;
-        f.row(b) -= fab;
-      }
-      f.row(a) += fa;
+    assert(springs.particle_count() == s.size() && f.rows() == s.size() && "springs built for another system");
+    if (threads <= 1) {
+      accumulate_rows(s, f, 0, springs.particle_count());
+      return;
     }
+    if (!cache.partition.built_for(springs, threads)) refresh();
+    const detail::SpringPartition& p = cache.partition;
+    auto block = [&](int t) {
+      const auto b = static_cast<std::size_t>(t);
+      accumulate_incoming(s, f, p.incoming[b], p.incoming_from.data() + p.incoming_begin(b));
+      accumulate_rows(s, f, p.first[b], p.first[b + 1]);
+    };
+    cache.pool->run(block);
   }
 
   template <int Dim>
@@ -60,6 +237,62 @@ struct SpringForce {
       }
     }
     return total;
+  }
+
+ private:
+  /// The springs of rows [begin, end), in index order: f_a += f_ab, and f_b -= f_ab where b is in
+  /// [begin, end) too (a b beyond is another block's incoming spring).
+  template <int Dim>
+  void accumulate_rows(const ParticleSystem<Dim>& s, Matrix<Dim>& f, Index begin, Index end) const {
+    const double* x = s.x.data();
+    const double* v = s.v.data();
+    double* out = f.data();
+    const Index* offsets = springs.offsets.data();
+    const Index* other = springs.other.data();
+    detail::SpringChunk<Dim> chunk;
+    Index a = begin;
+    const Index last = offsets[end];
+    for (Index k0 = offsets[begin]; k0 < last; k0 += detail::spring_chunk_size) {
+      const int n = static_cast<int>(std::min<Index>(detail::spring_chunk_size, last - k0));
+      for (int j = 0; j < n; ++j) {
+        const Index k = k0 + j;
+        while (k >= offsets[a + 1]) ++a;
+        chunk.load(j, a, other[k], k, x, v, springs);
+      }
+      chunk.pad(n);
+      chunk.compute(n);
+      for (int j = 0; j < n; ++j) {
+        const Index i = chunk.from[j], b = chunk.to[j];
+        for (int d = 0; d < Dim; ++d) out[i * Dim + d] += chunk.force(j, d);
+        if (b < end) {
+          for (int d = 0; d < Dim; ++d) out[b * Dim + d] -= chunk.force(j, d);
+        }
+      }
+    }
+  }
+
+  /// f_b -= f_ab for the incoming springs `list` (first particles `from`), in order.
+  template <int Dim>
+  void accumulate_incoming(const ParticleSystem<Dim>& s, Matrix<Dim>& f, const std::vector<Index>& list,
+                           const Index* from) const {
+    const double* x = s.x.data();
+    const double* v = s.v.data();
+    double* out = f.data();
+    detail::SpringChunk<Dim> chunk;
+    const auto count = static_cast<Index>(list.size());
+    for (Index q0 = 0; q0 < count; q0 += detail::spring_chunk_size) {
+      const int n = static_cast<int>(std::min<Index>(detail::spring_chunk_size, count - q0));
+      for (int j = 0; j < n; ++j) {
+        const Index k = list[static_cast<std::size_t>(q0 + j)];
+        chunk.load(j, from[q0 + j], springs.other[static_cast<std::size_t>(k)], k, x, v, springs);
+      }
+      chunk.pad(n);
+      chunk.compute(n);
+      for (int j = 0; j < n; ++j) {
+        const Index b = chunk.to[j];
+        for (int d = 0; d < Dim; ++d) out[b * Dim + d] -= chunk.force(j, d);
+      }
+    }
   }
 };
 

@@ -1,0 +1,166 @@
+// The fast SpringForce kernel (chunked, vectorised, optionally threaded) against a plain loop
+// that applies Eq. (5) spring by spring, on perturbed lattices and random spring graphs in 2D and
+// 3D with kd > 0, for 1, 2 and 3 threads.
+#include <springs/forces/spring_force.hpp>
+#include <springs/scenes/lattice.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+using namespace springs;
+
+namespace {
+
+/// Eq. (5) straight from the text, one spring at a time:
+///   f_ab = -[ ks (|r| - L) + kd (rdot . r)/|r| ] r/|r|,  f_b -= f_ab.
+template <int Dim>
+Matrix<Dim> reference_forces(const ParticleSystem<Dim>& s, const std::vector<Spring>& springs) {
+  Matrix<Dim> f = Matrix<Dim>::Zero(s.size(), Dim);
+  for (const Spring& sp : springs) {
+    const Vector<Dim> r = s.x.row(sp.from) - s.x.row(sp.to);
+    const Vector<Dim> rdot = s.v.row(sp.from) - s.v.row(sp.to);
+    const double length = r.norm();
+    const Vector<Dim> fab = -(sp.ks * (length - sp.rest_length) + sp.kd * rdot.dot(r) / length) * r / length;
+    f.row(sp.from) += fab;
+    f.row(sp.to) -= fab;
+  }
+  return f;
+}
+
+/// A lattice of `counts` with each particle moved by up to 0.2 L and given a random velocity.
+template <int Dim>
+std::pair<ParticleSystem<Dim>, std::vector<Spring>> perturbed_lattice(const std::array<long, Dim>& counts,
+                                                                       std::uint64_t seed) {
+  scenes::LatticeDefinition<Dim> d;
+  d.counts = counts;
+  d.ks = 100.0;
+  d.kd = 0.7;
+  const auto lattice = scenes::make_lattice(d);
+  std::mt19937_64 gen(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  ParticleSystem<Dim> s(lattice.positions.rows());
+  for (Index i = 0; i < s.size(); ++i) {
+    for (int k = 0; k < Dim; ++k) {
+      s.x(i, k) = lattice.positions(i, k) + 0.2 * u(gen);
+      s.v(i, k) = 3.0 * u(gen);
+    }
+  }
+  auto springs = lattice.springs;
+  for (auto& sp : springs) sp.ks *= 1.0 + 0.5 * u(gen);  // non-uniform parameters
+  return {s, springs};
+}
+
+/// n particles scattered in a box with `count` springs between random pairs (any distance
+/// apart in index, so blocks receive springs from every earlier block).
+template <int Dim>
+std::pair<ParticleSystem<Dim>, std::vector<Spring>> random_graph(Index n, Index count, std::uint64_t seed) {
+  std::mt19937_64 gen(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  ParticleSystem<Dim> s(n);
+  for (Index i = 0; i < n; ++i) {
+    for (int k = 0; k < Dim; ++k) {
+      s.x(i, k) = 5.0 * u(gen);
+      s.v(i, k) = u(gen);
+    }
+  }
+  std::vector<Spring> springs;
+  std::vector<std::vector<bool>> used(static_cast<std::size_t>(n), std::vector<bool>(static_cast<std::size_t>(n)));
+  std::uniform_int_distribution<Index> pick(0, n - 1);
+  while (static_cast<Index>(springs.size()) < count) {
+    Index a = pick(gen), b = pick(gen);
+    if (a == b || used[a][b]) continue;
+    used[a][b] = used[b][a] = true;
+    springs.push_back(Spring{a, b, 1.0 + 0.5 * u(gen), 50.0 * (1.5 + u(gen)), 0.5 * (1.0 + u(gen))});
+  }
+  return {s, springs};
+}
+
+/// The kernel's result with `threads` threads, onto f preloaded with `base` (a force term before
+/// it in a ForceSet).
+template <int Dim>
+Matrix<Dim> fast_forces(const ParticleSystem<Dim>& s, const std::vector<Spring>& springs, int threads,
+                        const Matrix<Dim>& base) {
+  SpringForce force;
+  force.springs = SpringList::build(s.size(), springs);
+  force.threads = threads;
+  Matrix<Dim> f = base;
+  force.accumulate(s, f);
+  return f;
+}
+
+/// The fast kernel agrees with the reference to round-off: each component within 1e-12 of the
+/// largest per-particle force (the two forms of Eq. 5 differ by a few ulps per spring, and a
+/// particle sums at most 26 springs). Threads change nothing, not even the last bit.
+template <int Dim>
+void check_kernel(const ParticleSystem<Dim>& s, const std::vector<Spring>& springs) {
+  const Matrix<Dim> expected = reference_forces(s, springs);
+  const double tolerance = 1e-12 * expected.cwiseAbs().maxCoeff();
+  const Matrix<Dim> base = Matrix<Dim>::Constant(s.size(), Dim, 0.25);
+  const Matrix<Dim> one = fast_forces(s, springs, 1, base);
+  CHECK(((one - base) - expected).cwiseAbs().maxCoeff() <= tolerance);
+  for (int threads : {2, 3}) {
+    const Matrix<Dim> many = fast_forces(s, springs, threads, base);
+    INFO("threads = " << threads);
+    CHECK((many.array() == one.array()).all());
+  }
+}
+
+}  // namespace
+
+TEST_CASE("spring kernel equals the Eq. 5 reference on perturbed 2D lattices", "[spring_kernel]") {
+  for (auto counts : {std::array<long, 2>{8, 4}, std::array<long, 2>{37, 23}, std::array<long, 2>{100, 100}}) {
+    INFO("lattice " << counts[0] << " x " << counts[1]);
+    const auto [s, springs] = perturbed_lattice<2>(counts, 7);
+    check_kernel(s, springs);
+  }
+}
+
+TEST_CASE("spring kernel equals the Eq. 5 reference on perturbed 3D lattices", "[spring_kernel]") {
+  for (auto counts : {std::array<long, 3>{2, 3, 4}, std::array<long, 3>{11, 9, 13}}) {
+    INFO("lattice " << counts[0] << " x " << counts[1] << " x " << counts[2]);
+    const auto [s, springs] = perturbed_lattice<3>(counts, 11);
+    check_kernel(s, springs);
+  }
+}
+
+TEST_CASE("spring kernel equals the Eq. 5 reference on random spring graphs", "[spring_kernel]") {
+  {
+    const auto [s, springs] = random_graph<2>(300, 1500, 3);
+    check_kernel(s, springs);
+  }
+  {
+    const auto [s, springs] = random_graph<3>(200, 1000, 5);
+    check_kernel(s, springs);
+  }
+  {
+    const auto [s, springs] = random_graph<2>(5, 1, 9);  // fewer springs than threads
+    check_kernel(s, springs);
+  }
+}
+
+TEST_CASE("spring kernel follows a newly assigned list and thread count", "[spring_kernel]") {
+  const auto [s, first] = perturbed_lattice<2>({12, 7}, 1);
+  const auto [t, second] = random_graph<2>(84, 400, 2);
+  SpringForce force;
+  force.springs = SpringList::build(s.size(), first);
+  force.threads = 2;
+  Matrix<2> f = Matrix<2>::Zero(s.size(), 2);
+  force.accumulate(s, f);
+  force.springs = SpringList::build(s.size(), second);
+  f.setZero();
+  force.accumulate(s, f);
+  const Matrix<2> expected = reference_forces(s, second);
+  const double tolerance = 1e-12 * expected.cwiseAbs().maxCoeff();
+  CHECK((f - expected).cwiseAbs().maxCoeff() <= tolerance);
+  force.threads = 3;
+  Matrix<2> g = Matrix<2>::Zero(s.size(), 2);
+  force.accumulate(s, g);
+  CHECK((g.array() == f.array()).all());
+  const SpringForce copy = force;  // a copy builds its own pool
+  Matrix<2> h = Matrix<2>::Zero(s.size(), 2);
+  copy.accumulate(s, h);
+  CHECK((h.array() == f.array()).all());
+}
