@@ -4,3 +4,21 @@ if(SPRINGS_HAVE_RENDER)
   target_link_libraries(render_benchmark PRIVATE springs::render)
   target_compile_options(render_benchmark PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
 endif()
+
+# SPRINGS_NATIVE compiles the throughput and work-precision benchmarks for this machine's
+# instruction set (-march=native); the library itself never forces it on users.
+option(SPRINGS_NATIVE "Compile the benchmarks with -march=native" OFF)
+
+add_executable(throughput throughput.cpp)
+target_link_libraries(throughput PRIVATE springs::springs)
+target_compile_options(throughput PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>
+                       $<$<BOOL:${SPRINGS_NATIVE}>:-march=native>)
+
+# Smoke tests (only when the tests are built): a tiny run, then the CSV header. Never timings.
+if(SPRINGS_BUILD_TESTS)
+  add_test(NAME benchmark.throughput_smoke
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:throughput> "-DARGS=--max-side|32|--seconds|0.02"
+      -DCSV=${CMAKE_CURRENT_BINARY_DIR}/throughput_smoke.csv
+      "-DHEADER=cols,rows,particles,springs,threads,kernel,ns_per_call_best"
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_benchmark_smoke.cmake)
+endif()

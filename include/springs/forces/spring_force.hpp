@@ -23,37 +23,41 @@ namespace detail {
 /// forces in one vectorised pass (packed square roots and divides) and scatters them.
 constexpr int spring_chunk_size = 128;
 
+/// Lanes per block of the vectorised pass: one AVX-512 register, four AVX or eight SSE ones.
+constexpr int spring_lane_block = 8;
+
 /// One chunk of springs, structure of arrays: separations r = x_a - x_b, relative velocities
-/// rdot = v_a - v_b, parameters, and the result c with f_ab = c r.
+/// rdot = v_a - v_b, and the result c with f_ab = c r. The parameters are read in place from the
+/// SpringList when they are contiguous there, else gathered into rest, ks, kd.
 template <int Dim>
 struct SpringChunk {
   using Lane = Eigen::Array<double, spring_chunk_size, 1>;
+  using Block = Eigen::Array<double, spring_lane_block, 1>;
   Lane r[Dim];
   Lane rdot[Dim];
   Lane rest, ks, kd;
   Lane c;
-  Lane length2_, rate_;  // scratch of compute()
-  Index from[spring_chunk_size];
-  Index to[spring_chunk_size];
 
-  /// Sets lane j to spring k between particles a and b.
-  void load(int j, Index a, Index b, Index k, const double* x, const double* v, const SpringList& list) {
+  /// Lanes [0, n) rounded up to whole blocks, so the vectorised pass has no scalar tail.
+  static int padded(int n) { return (n + spring_lane_block - 1) / spring_lane_block * spring_lane_block; }
+
+  /// Sets the separation and relative velocity of lane j to those of particles a and b.
+  void load(int j, Index a, Index b, const double* x, const double* v) {
     for (int d = 0; d < Dim; ++d) {
       r[d][j] = x[a * Dim + d] - x[b * Dim + d];
       rdot[d][j] = v[a * Dim + d] - v[b * Dim + d];
     }
-    rest[j] = list.rest_length[static_cast<std::size_t>(k)];
-    ks[j] = list.ks[static_cast<std::size_t>(k)];
-    kd[j] = list.kd[static_cast<std::size_t>(k)];
-    from[j] = a;
-    to[j] = b;
   }
 
-  /// Lanes [0, n) rounded up to a multiple of 8 (one AVX-512 register), so the vectorised pass
-  /// has no scalar tail.
-  static int padded(int n) { return (n + 7) & ~7; }
+  /// Copies the parameters of spring k into lane j.
+  void load_parameters(int j, Index k, const SpringList& list) {
+    const auto i = static_cast<std::size_t>(k);
+    rest[j] = list.rest_length[i];
+    ks[j] = list.ks[i];
+    kd[j] = list.kd[i];
+  }
 
-  /// Fills lanes [n, padded(n)) with a harmless unit spring, so the pass over them raises no
+  /// Fills lanes [n, padded(n)) with a unit spring at rest, so the pass over them raises no
   /// floating-point exception.
   void pad(int n) {
     for (int j = n; j < padded(n); ++j) {
@@ -66,21 +70,26 @@ struct SpringChunk {
   /// Eq. (5) per lane, with one square root and one divide:
   ///   f_ab = -[ ks (|r| - L) + kd (rdot . r)/|r| ] r/|r|  =  c r,
   ///   c = -[ ks (1 - L/|r|) + kd (rdot . r)/|r|^2 ].
-  /// Kept out of line: every spring, whichever thread or pass handles it, goes through this one
-  /// compiled loop, so the same inputs give the same bits.
-  /// Computes lanes [0, padded(n)); call pad(n) first.
-  [[gnu::noinline]] void compute(int n) {
+  /// Lanes [0, padded(n)); lanes [0, full) take their parameters from rest_in, ks_in, kd_in, the
+  /// others from the chunk's own arrays (pad(n) first). Kept out of line: every spring, whichever
+  /// thread or pass handles it, goes through this one compiled loop, so the same inputs give the
+  /// same bits.
+  [[gnu::noinline]] void compute(int n, int full, const double* rest_in, const double* ks_in, const double* kd_in) {
     const int m = padded(n);
-    auto length2 = length2_.head(m);
-    auto rate = rate_.head(m);
-    length2 = r[0].head(m).square();
-    rate = r[0].head(m) * rdot[0].head(m);
-    for (int d = 1; d < Dim; ++d) {
-      length2 += r[d].head(m).square();
-      rate += r[d].head(m) * rdot[d].head(m);
+    for (int j = 0; j < m; j += spring_lane_block) {
+      const bool in_place = j + spring_lane_block <= full;
+      const Eigen::Map<const Block> L(in_place ? rest_in + j : rest.data() + j);
+      const Eigen::Map<const Block> k_s(in_place ? ks_in + j : ks.data() + j);
+      const Eigen::Map<const Block> k_d(in_place ? kd_in + j : kd.data() + j);
+      Block length2 = r[0].template segment<spring_lane_block>(j).square();
+      Block rate = r[0].template segment<spring_lane_block>(j) * rdot[0].template segment<spring_lane_block>(j);
+      for (int d = 1; d < Dim; ++d) {
+        length2 += r[d].template segment<spring_lane_block>(j).square();
+        rate += r[d].template segment<spring_lane_block>(j) * rdot[d].template segment<spring_lane_block>(j);
+      }
+      const Block inverse_length = length2.sqrt().inverse();
+      c.template segment<spring_lane_block>(j) = -(k_s * (1.0 - L * inverse_length) + k_d * rate * inverse_length.square());
     }
-    length2 = length2.sqrt().inverse();  // now 1/|r|
-    c.head(m) = -(ks.head(m) * (1.0 - rest.head(m) * length2) + kd.head(m) * rate * length2.square());
   }
 
   /// f_ab of lane j, component d.
@@ -240,8 +249,10 @@ struct SpringForce {
   }
 
  private:
-  /// The springs of rows [begin, end), in index order: f_a += f_ab, and f_b -= f_ab where b is in
-  /// [begin, end) too (a b beyond is another block's incoming spring).
+  /// The springs of rows [begin, end), in index order: f_b -= f_ab where b is in [begin, end)
+  /// too (a b beyond is another block's incoming spring), and f_a += sum of its row's f_ab once
+  /// the row is done. Since every spring runs from a lower to a higher index, row a has by then
+  /// received all its -f_ab, so each row of f sums its terms in the same order for any threads.
   template <int Dim>
   void accumulate_rows(const ParticleSystem<Dim>& s, Matrix<Dim>& f, Index begin, Index end) const {
     const double* x = s.x.data();
@@ -250,24 +261,37 @@ struct SpringForce {
     const Index* offsets = springs.offsets.data();
     const Index* other = springs.other.data();
     detail::SpringChunk<Dim> chunk;
-    Index a = begin;
+    Index a = begin;      // row of the next spring to scatter
+    Vector<Dim> fa = Vector<Dim>::Zero();  // its sum so far
     const Index last = offsets[end];
     for (Index k0 = offsets[begin]; k0 < last; k0 += detail::spring_chunk_size) {
       const int n = static_cast<int>(std::min<Index>(detail::spring_chunk_size, last - k0));
+      Index row = a;
       for (int j = 0; j < n; ++j) {
-        const Index k = k0 + j;
-        while (k >= offsets[a + 1]) ++a;
-        chunk.load(j, a, other[k], k, x, v, springs);
+        while (k0 + j >= offsets[row + 1]) ++row;
+        chunk.load(j, row, other[k0 + j], x, v);
       }
+      const int full = n / detail::spring_lane_block * detail::spring_lane_block;
+      for (int j = full; j < n; ++j) chunk.load_parameters(j, k0 + j, springs);
       chunk.pad(n);
-      chunk.compute(n);
+      const auto k = static_cast<std::size_t>(k0);
+      chunk.compute(n, full, springs.rest_length.data() + k, springs.ks.data() + k, springs.kd.data() + k);
       for (int j = 0; j < n; ++j) {
-        const Index i = chunk.from[j], b = chunk.to[j];
-        for (int d = 0; d < Dim; ++d) out[i * Dim + d] += chunk.force(j, d);
+        while (k0 + j >= offsets[a + 1]) {
+          for (int d = 0; d < Dim; ++d) out[a * Dim + d] += fa[d];
+          fa.setZero();
+          ++a;
+        }
+        const Index b = other[k0 + j];
+        for (int d = 0; d < Dim; ++d) fa[d] += chunk.force(j, d);
         if (b < end) {
           for (int d = 0; d < Dim; ++d) out[b * Dim + d] -= chunk.force(j, d);
         }
       }
+    }
+    for (; a < end; ++a) {
+      for (int d = 0; d < Dim; ++d) out[a * Dim + d] += fa[d];
+      fa.setZero();
     }
   }
 
@@ -284,12 +308,13 @@ struct SpringForce {
       const int n = static_cast<int>(std::min<Index>(detail::spring_chunk_size, count - q0));
       for (int j = 0; j < n; ++j) {
         const Index k = list[static_cast<std::size_t>(q0 + j)];
-        chunk.load(j, from[q0 + j], springs.other[static_cast<std::size_t>(k)], k, x, v, springs);
+        chunk.load(j, from[q0 + j], springs.other[static_cast<std::size_t>(k)], x, v);
+        chunk.load_parameters(j, k, springs);
       }
       chunk.pad(n);
-      chunk.compute(n);
+      chunk.compute(n, 0, nullptr, nullptr, nullptr);
       for (int j = 0; j < n; ++j) {
-        const Index b = chunk.to[j];
+        const Index b = springs.other[static_cast<std::size_t>(list[static_cast<std::size_t>(q0 + j)])];
         for (int d = 0; d < Dim; ++d) out[b * Dim + d] -= chunk.force(j, d);
       }
     }
