@@ -22,3 +22,21 @@ if(SPRINGS_BUILD_TESTS)
       "-DHEADER=cols,rows,particles,springs,threads,kernel,ns_per_call_best"
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_benchmark_smoke.cmake)
 endif()
+
+# The work-precision benchmark compares against Boost.Odeint (header-only, Debian libboost-dev).
+find_package(Boost 1.65 QUIET)
+if(Boost_FOUND)
+  add_executable(work_precision work_precision.cpp)
+  target_link_libraries(work_precision PRIVATE springs::springs Boost::boost)
+  target_compile_options(work_precision PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>
+                         $<$<BOOL:${SPRINGS_NATIVE}>:-march=native>)
+  if(SPRINGS_BUILD_TESTS)
+    add_test(NAME benchmark.work_precision_smoke
+      COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:work_precision> -DARGS=--quick
+        -DCSV=${CMAKE_CURRENT_BINARY_DIR}/work_precision_smoke.csv
+        "-DHEADER=study,problem,method,library,dt,tolerance,steps,force_evaluations,error,energy_error"
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/run_benchmark_smoke.cmake)
+  endif()
+else()
+  message(STATUS "Boost (libboost-dev) not found: work_precision is not built")
+endif()
