@@ -18,7 +18,11 @@ std::atomic<bool> counting{false};
 }  // namespace
 
 // Replacements of the global allocation functions for this test executable: they count while
-// `counting` is set and otherwise behave as the standard ones.
+// `counting` is set and otherwise behave as the standard ones. GCC's -Wmismatched-new-delete
+// sees free() on memory from operator new once these are inlined: here that pairing is the point.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 void* operator new(std::size_t size) {
   if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
