@@ -2,6 +2,7 @@
 /// \file spring_force.hpp
 /// The damped spring force of Eq. (5), accumulated over a CSR SpringList, optionally on threads.
 
+#include <springs/detail/spring_diagonals.hpp>
 #include <springs/detail/thread_pool.hpp>
 #include <springs/energies.hpp>
 #include <springs/particle_system.hpp>
@@ -166,12 +167,18 @@ struct SpringPartition {
 /// Copying gives an empty cache (the copy builds its own pool on first use).
 struct SpringForceCache {
   SpringPartition partition;
+  SpringDiagonals diagonals;
+  std::vector<double> rings;     ///< per thread, the diagonal kernel's force window
+  std::size_t ring_stride = 0;   ///< doubles of window per thread; 0 until the diagonals are prepared
   std::unique_ptr<ThreadPool> pool;
 
   SpringForceCache() = default;
   SpringForceCache(const SpringForceCache&) {}
   SpringForceCache& operator=(const SpringForceCache&) {
     partition = SpringPartition{};
+    diagonals = SpringDiagonals{};
+    rings.clear();
+    ring_stride = 0;
     pool.reset();
     return *this;
   }
@@ -186,41 +193,54 @@ struct SpringForceCache {
 /// and f_ba = -f_ab (Newton's third law). Energy 1/2 ks (|r| - L)^2 per spring.
 /// A spring of zero length has no direction: the force is then NaN and the run stops there.
 ///
-/// Threads: with threads = 1 (the default, best below some 10^4 springs) accumulate() runs on the
-/// caller and needs nothing beyond `springs`. With threads > 1 it splits the springs into one block
-/// per thread (SpringPartition) and runs them on a persistent pool owned by this force; both are
-/// built on the first accumulate() and again whenever `threads` changes or `springs` is assigned a
-/// list of another size or storage. After editing the topology of `springs` in place (offsets,
-/// other) or copy-assigning a list of the same size, call refresh(). Rest lengths, ks and kd are
-/// read from `springs` every step, so they may be changed at any time.
+/// Kernels: a lattice-like list (few distinct b - a, e.g. every lattice of scenes/lattice.hpp)
+/// is evaluated in diagonal form (detail::SpringDiagonals: contiguous reads and writes, no
+/// index gathers); any other list by the CSR kernel below (chunks gathered through the indices).
+/// Both are derived from `springs` on the first accumulate() and again whenever `threads` changes
+/// or `springs` is assigned a list of another size or storage. After editing `springs` in place
+/// (its topology, or its rest lengths, ks or kd, which the diagonal form copies) or copy-assigning
+/// a list of the same size, call refresh().
 ///
-/// Determinism: every spring's force comes from the same compiled loop, and each row of f
-/// receives its contributions in the same order (ascending spring index) whatever the thread
-/// count, so the result is bit-identical for 1, 2, ... threads (tests/test_spring_kernel.cpp).
+/// Threads: with threads = 1 (the default, best below some 10^4 springs) accumulate() runs on the
+/// caller. With threads > 1 the work is split over a persistent pool owned by this force: the
+/// diagonal kernel splits its two passes by particle ranges, the CSR kernel its rows by spring
+/// counts (SpringPartition).
+///
+/// Determinism: every spring's force comes from one compiled loop per kernel, and each row of f
+/// receives its contributions in the same order whatever the thread count, so the result is
+/// bit-identical for 1, 2, ... threads (tests/test_spring_kernel.cpp).
 struct SpringForce {
   SpringList springs;  ///< the springs (CSR), setup data
   int threads = 1;     ///< threads that accumulate the force, >= 1 (1: the calling thread only)
   mutable detail::SpringForceCache cache;  ///< derived from springs and threads; see refresh()
 
-  /// Rebuilds the thread partition from `springs` now (also done lazily, see above).
+  /// Forgets everything derived from `springs` (rebuilt on the next accumulate()).
   void refresh() const {
-    if (threads > 1) {
-      cache.partition = detail::SpringPartition::build(springs, threads);
-      if (!cache.pool || cache.pool->size() != threads) cache.pool = std::make_unique<detail::ThreadPool>(threads);
-    } else {
-      cache = detail::SpringForceCache{};
-    }
+    cache.diagonals = detail::SpringDiagonals{};
+    cache.ring_stride = 0;
+    cache.partition = detail::SpringPartition{};
   }
 
   /// f += spring forces at the system's x and v. Allocates nothing once the cache is built.
+  /// Lattice-like lists (few distinct b - a) take the diagonal kernel (SpringDiagonals), any
+  /// other list the CSR kernel; both for any thread count.
   template <int Dim>
   void accumulate(const ParticleSystem<Dim>& s, Matrix<Dim>& f) const {
     assert(springs.particle_count() == s.size() && f.rows() == s.size() && "springs built for another system");
+    if (!cache.diagonals.built_for(springs, Dim)) {
+      cache.diagonals = detail::SpringDiagonals::build(springs, Dim);
+      cache.ring_stride = 0;
+    }
+    if (cache.diagonals.usable()) {
+      accumulate_diagonals(s, f);
+      return;
+    }
     if (threads <= 1) {
       accumulate_rows(s, f, 0, springs.particle_count());
       return;
     }
-    if (!cache.partition.built_for(springs, threads)) refresh();
+    if (!cache.partition.built_for(springs, threads)) cache.partition = detail::SpringPartition::build(springs, threads);
+    if (!cache.pool || cache.pool->size() != threads) cache.pool = std::make_unique<detail::ThreadPool>(threads);
     const detail::SpringPartition& p = cache.partition;
     auto block = [&](int t) {
       const auto b = static_cast<std::size_t>(t);
@@ -249,6 +269,34 @@ struct SpringForce {
   }
 
  private:
+  /// The diagonal kernel: every diagonal's F over its slots, then each particle's gather; with
+  /// threads > 1 both passes are split into equal ranges, one per thread, with a barrier between.
+  template <int Dim>
+  void accumulate_diagonals(const ParticleSystem<Dim>& s, Matrix<Dim>& f) const {
+    auto& diag = cache.diagonals;
+    const auto parts = static_cast<std::size_t>(std::max(threads, 1));
+    if (cache.ring_stride == 0) {
+      cache.ring_stride = diag.prepare();
+      cache.rings.assign(cache.ring_stride * parts, 0.0);
+    } else if (cache.rings.size() != cache.ring_stride * parts) {
+      cache.rings.assign(cache.ring_stride * parts, 0.0);
+    }
+    const double* x = s.x.data();
+    const double* v = s.v.data();
+    const Index n = s.size();
+    if (parts == 1) {
+      diag.accumulate<Dim>(x, v, f.data(), 0, n, cache.rings.data());
+      return;
+    }
+    if (!cache.pool || cache.pool->size() != threads) cache.pool = std::make_unique<detail::ThreadPool>(threads);
+    const auto count = static_cast<Index>(parts);
+    auto block = [&](int t) {
+      diag.accumulate<Dim>(x, v, f.data(), n * t / count, n * (t + 1) / count,
+                           cache.rings.data() + cache.ring_stride * static_cast<std::size_t>(t));
+    };
+    cache.pool->run(block);
+  }
+
   /// The springs of rows [begin, end), in index order: f_b -= f_ab where b is in [begin, end)
   /// too (a b beyond is another block's incoming spring), and f_a += sum of its row's f_ab once
   /// the row is done. Since every spring runs from a lower to a higher index, row a has by then
