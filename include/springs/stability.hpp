@@ -1,10 +1,16 @@
 #pragma once
 /// \file stability.hpp
-/// The largest stable time step of the explicit integrators, from the highest frequency of the
-/// springs linearised about the current configuration.
+/// The largest stable time step of every integrator, from the highest frequency of the springs
+/// linearised about the current configuration and the damping rate of that mode.
 
+#include <springs/forces/force_set.hpp>
+#include <springs/forces/spring_jacobian.hpp>
+#include <springs/integrators/integrator.hpp>
+#include <springs/model.hpp>
 #include <springs/particle_system.hpp>
 #include <springs/spring_list.hpp>
+
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
@@ -22,33 +28,15 @@ struct StabilityEstimate {
 
 namespace detail {
 
-/// y = K u for the springs linearised about x, with per-spring stiffness (a 3x3 or 2x2 block)
-///   K_s = ks [ n n^T + (1 - L/|r|) (I - n n^T) ],   n = r/|r|,
-/// axial stiffness plus the geometric stiffness of a spring under tension. With use_damping the
-/// damping matrix C_s = kd n n^T is applied instead.
+/// y = K u (use_damping false) or y = C u (true) for the springs linearised about x, with the
+/// exact geometric stiffness (SpringJacobian, GeometricStiffness::full).
 template <int Dim>
 void apply_spring_matrix(const ParticleSystem<Dim>& s, const SpringList& springs, const Matrix<Dim>& u,
                          Matrix<Dim>& y, bool use_damping) {
+  SpringJacobian jacobian;
+  jacobian.assemble(springs, s, use_damping ? 0.0 : 1.0, use_damping ? 1.0 : 0.0, GeometricStiffness::full);
   y.setZero();
-  for (Index a = 0; a < springs.particle_count(); ++a) {
-    for (Index k = springs.offsets[a]; k < springs.offsets[a + 1]; ++k) {
-      const Index b = springs.other[k];
-      const Vector<Dim> r = s.x.row(a) - s.x.row(b);
-      const double length = r.norm();
-      const Vector<Dim> n = r / length;
-      const Vector<Dim> du = u.row(a) - u.row(b);
-      const double axial = n.dot(du);
-      Vector<Dim> t;
-      if (use_damping) {
-        t = springs.kd[k] * axial * n;
-      } else {
-        const double geometric = 1.0 - springs.rest_length[k] / length;
-        t = springs.ks[k] * (axial * n + geometric * (du - axial * n));
-      }
-      y.row(a) += t;
-      y.row(b) -= t;
-    }
-  }
+  jacobian.add_product(springs, u, y);
 }
 
 }  // namespace detail
@@ -102,6 +90,96 @@ StabilityEstimate estimate_stability(const ParticleSystem<Dim>& s, const SpringL
   est.leapfrog_dt = (-c + std::sqrt(c * c + 4.0 * omega2)) / omega2;
   est.euler_dt = c / omega2;
   return est;
+}
+
+namespace detail {
+
+/// F = -m (omega^2 x + c v) on every particle: the damped mode x'' + c x' + omega^2 x = 0 that
+/// the linearised springs reduce to along their stiffest eigenvector.
+struct ModeForce {
+  double omega2 = 0.0;  ///< omega^2 [1/time^2]
+  double c = 0.0;       ///< damping rate [1/time]
+
+  template <int Dim>
+  void accumulate(const ParticleSystem<Dim>& s, Matrix<Dim>& f) const {
+    f.noalias() -= s.mass.asDiagonal() * (omega2 * s.x + c * s.v);
+  }
+  template <int Dim>
+  void add_energy(const ParticleSystem<Dim>&, Energies&) const {}
+};
+
+/// Spectral radius of one step of the integrator `I` on the mode at time step dt. Every
+/// integrator's state between steps is (x, v, f) and its step is linear in it for a linear
+/// force, so stepping the three unit states of one particle gives the 3 x 3 amplification
+/// matrix of the integrator's own code, not of a transcription of it.
+template <class I>
+double mode_amplification(double omega, double c, double dt) {
+  Model<2, ForceSet<ModeForce>> model;
+  model.system.resize(1, 1.0);
+  model.forces.get<ModeForce>() = ModeForce{omega * omega, c};
+  I integrator;
+  integrator.start(model, dt);
+  Eigen::Matrix3d a;
+  for (int j = 0; j < 3; ++j) {
+    auto& s = model.system;
+    s.x.setZero();
+    s.v.setZero();
+    s.f.setZero();
+    s.x(0, 0) = j == 0 ? 1.0 : 0.0;
+    s.v(0, 0) = j == 1 ? 1.0 : 0.0;
+    s.f(0, 0) = j == 2 ? 1.0 : 0.0;
+    integrator.step(model, dt);
+    a.col(j) << s.x(0, 0), s.v(0, 0), s.f(0, 0);
+  }
+  return Eigen::EigenSolver<Eigen::Matrix3d>(a, false).eigenvalues().cwiseAbs().maxCoeff();
+}
+
+}  // namespace detail
+
+/// Largest dt at which integrator `I` is stable on the mode x'' + c x' + omega^2 x = 0: the
+/// first dt where the spectral radius of its amplification matrix exceeds 1 (by more than
+/// 1e-12, for round-off), found by a geometric scan in rate*dt = max(omega, c) dt from 1e-4 to
+/// 1e3 in steps of 2 %, then bisection. Returns 0 when unstable already at rate*dt = 1e-4
+/// (explicit Euler undamped), infinity for unconditionally stable methods or when
+/// omega = c = 0. The results, undamped (c = 0) and overdamped (omega = 0), checked by the tests:
+///   leapfrog, symplectic-euler, verlet:  2/omega;  with damping leap-frog's closed form
+///       (-c + sqrt(c^2 + 4 omega^2))/omega^2, verlet slightly different (its predictor);
+///   euler:        0 undamped, c/omega^2 damped (c < 2 omega), 2/c overdamped;
+///   rk4:          2 sqrt(2)/omega = 2.828/omega undamped, 2.785/c overdamped;
+///   forest-ruth:  1.573/omega undamped;
+///   backward-euler: infinity.
+template <class I>
+double stable_time_step(double omega, double c) {
+  if constexpr (I::unconditionally_stable) {
+    return std::numeric_limits<double>::infinity();
+  } else {
+    const double rate = std::max(omega, c);
+    if (!(rate > 0.0)) return std::numeric_limits<double>::infinity();
+    const auto stable = [&](double dt) { return detail::mode_amplification<I>(omega, c, dt) <= 1.0 + 1e-12; };
+    double lo = 1e-4 / rate;
+    if (!stable(lo)) return 0.0;
+    double hi = lo;
+    while (stable(hi)) {
+      lo = hi;
+      hi *= 1.02;
+      if (hi > 1e3 / rate) return std::numeric_limits<double>::infinity();
+    }
+    for (int it = 0; it < 60 && hi - lo > 1e-12 * lo; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (stable(mid) ? lo : hi) = mid;
+    }
+    return lo;
+  }
+}
+
+/// stable_time_step of integrator `kind` on the mode (omega, c) [time].
+inline double stable_time_step(IntegratorKind kind, double omega, double c) {
+  return with_integrator(kind, [&](auto integrator) { return stable_time_step<decltype(integrator)>(omega, c); });
+}
+
+/// stable_time_step of integrator `kind` on the stiffest mode of an estimate [time].
+inline double stable_time_step(IntegratorKind kind, const StabilityEstimate& e) {
+  return stable_time_step(kind, e.omega_max, e.damping_rate);
 }
 
 }  // namespace springs

@@ -18,6 +18,7 @@ struct ExplicitEuler {
   static constexpr const char* name = "euler";
   static constexpr int order = 1;
   static constexpr bool symplectic = false;
+  static constexpr bool unconditionally_stable = false;
 
   template <class M>
   void start(M& model, double) {

@@ -3,16 +3,35 @@
 /// Choosing an integrator at run time while each step loop is compiled for one integrator.
 ///
 /// An integrator is a struct with
-///   static constexpr const char* name;  static constexpr int order;  bool symplectic;
+///   static constexpr const char* name;  static constexpr int order;
+///   static constexpr bool symplectic, unconditionally_stable;
 ///   template <class Model> void start(Model&, double dt);   // once, before the first step
 ///   template <class Model> void step(Model&, double dt);    // X^n -> X^{n+1}
 ///   template <int Dim> void synchronized_velocity(const ParticleSystem<Dim>&, double dt,
 ///                                                 Matrix<Dim>& v_n) const;
 /// The Model gives compute_forces(), colliders.apply(system, dt) and the system, so higher-order
-/// or implicit methods keep their own scratch state and plug in without touching the scenes.
+/// or implicit methods keep their own scratch state (sized in start(), so step() does not
+/// allocate) and plug in without touching the scenes. Colliders run once per step, after the
+/// last position update. Between steps every integrator's state is system.x, system.v and
+/// system.f alone (scratch is overwritten by each step), which stability.hpp relies on.
+///
+/// | name             | order | symplectic | reversible | force evaluations | stable for (undamped) |
+/// |------------------|-------|------------|------------|-------------------|-----------------------|
+/// | leapfrog         | 2 (1 with damping) | yes | yes   | 1                 | dt < 2/omega          |
+/// | euler            | 1     | no         | no         | 1                 | never (c/omega^2 damped) |
+/// | symplectic-euler | 1     | yes        | no         | 1                 | dt < 2/omega          |
+/// | verlet           | 2     | yes        | yes        | 1                 | dt < 2/omega          |
+/// | rk4              | 4     | no         | no         | 4                 | dt < 2.828/omega      |
+/// | forest-ruth      | 4 (1 with damping) | yes | yes   | 3                 | dt < 1.573/omega      |
+/// | backward-euler   | 1     | no         | no         | 1 + Newton steps  | every dt              |
 
+#include <springs/integrators/backward_euler.hpp>
 #include <springs/integrators/explicit_euler.hpp>
+#include <springs/integrators/forest_ruth.hpp>
 #include <springs/integrators/leapfrog.hpp>
+#include <springs/integrators/runge_kutta4.hpp>
+#include <springs/integrators/symplectic_euler.hpp>
+#include <springs/integrators/velocity_verlet.hpp>
 
 #include <stdexcept>
 #include <string>
@@ -20,28 +39,13 @@
 
 namespace springs {
 
-enum class IntegratorKind { leapfrog, euler };
+enum class IntegratorKind { leapfrog, euler, symplectic_euler, verlet, rk4, forest_ruth, backward_euler };
 
-inline const char* integrator_name(IntegratorKind k) {
-  switch (k) {
-    case IntegratorKind::leapfrog: return LeapFrog::name;
-    case IntegratorKind::euler: return ExplicitEuler::name;
-  }
-  return "?";
-}
-
-/// The names accepted by parse_integrator, for option choices, help texts and error messages.
-inline std::vector<std::string> integrator_names() { return {LeapFrog::name, ExplicitEuler::name}; }
-inline std::string integrator_choices() {
-  std::string list;
-  for (const auto& n : integrator_names()) list += (list.empty() ? "" : ", ") + n;
-  return list;
-}
-
-inline IntegratorKind parse_integrator(const std::string& name) {
-  if (name == LeapFrog::name) return IntegratorKind::leapfrog;
-  if (name == ExplicitEuler::name) return IntegratorKind::euler;
-  throw std::invalid_argument("unknown integrator '" + name + "' (allowed: " + integrator_choices() + ")");
+/// Every kind, leap-frog (the default) first.
+inline std::vector<IntegratorKind> integrator_kinds() {
+  return {IntegratorKind::leapfrog,    IntegratorKind::euler,       IntegratorKind::symplectic_euler,
+          IntegratorKind::verlet,      IntegratorKind::rk4,         IntegratorKind::forest_ruth,
+          IntegratorKind::backward_euler};
 }
 
 /// Calls fn(integrator) with a fresh integrator of the chosen kind; fn is instantiated once per
@@ -50,9 +54,37 @@ template <class Fn>
 decltype(auto) with_integrator(IntegratorKind kind, Fn&& fn) {
   switch (kind) {
     case IntegratorKind::euler: return fn(ExplicitEuler{});
+    case IntegratorKind::symplectic_euler: return fn(SymplecticEuler{});
+    case IntegratorKind::verlet: return fn(VelocityVerlet{});
+    case IntegratorKind::rk4: return fn(RungeKutta4{});
+    case IntegratorKind::forest_ruth: return fn(ForestRuth{});
+    case IntegratorKind::backward_euler: return fn(BackwardEuler{});
     case IntegratorKind::leapfrog: break;
   }
   return fn(LeapFrog{});
+}
+
+inline const char* integrator_name(IntegratorKind k) {
+  return with_integrator(k, [](auto integrator) { return decltype(integrator)::name; });
+}
+
+/// The names accepted by parse_integrator, for option choices, help texts and error messages.
+inline std::vector<std::string> integrator_names() {
+  std::vector<std::string> names;
+  for (IntegratorKind k : integrator_kinds()) names.emplace_back(integrator_name(k));
+  return names;
+}
+inline std::string integrator_choices() {
+  std::string list;
+  for (const auto& n : integrator_names()) list += (list.empty() ? "" : ", ") + n;
+  return list;
+}
+
+inline IntegratorKind parse_integrator(const std::string& name) {
+  for (IntegratorKind k : integrator_kinds()) {
+    if (name == integrator_name(k)) return k;
+  }
+  throw std::invalid_argument("unknown integrator '" + name + "' (allowed: " + integrator_choices() + ")");
 }
 
 }  // namespace springs

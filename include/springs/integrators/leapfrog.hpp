@@ -23,6 +23,7 @@ struct LeapFrog {
   static constexpr const char* name = "leapfrog";
   static constexpr int order = 2;
   static constexpr bool symplectic = true;
+  static constexpr bool unconditionally_stable = false;
 
   template <class M>
   void start(M& model, double dt) {
