@@ -155,20 +155,23 @@ double stable_time_step(double omega, double c) {
   } else {
     const double rate = std::max(omega, c);
     if (!(rate > 0.0)) return std::numeric_limits<double>::infinity();
-    const auto stable = [&](double dt) { return detail::mode_amplification<I>(omega, c, dt) <= 1.0 + 1e-12; };
-    double lo = 1e-4 / rate;
+    // In units of 1/rate (every integrator commutes with a change of time unit), so that the
+    // amplification matrix has entries of order 1 and its eigenvalues are accurate to ~eps.
+    const double w = omega / rate, d = c / rate;
+    const auto stable = [&](double h) { return detail::mode_amplification<I>(w, d, h) <= 1.0 + 1e-12; };
+    double lo = 1e-4;
     if (!stable(lo)) return 0.0;
     double hi = lo;
     while (stable(hi)) {
       lo = hi;
       hi *= 1.02;
-      if (hi > 1e3 / rate) return std::numeric_limits<double>::infinity();
+      if (hi > 1e3) return std::numeric_limits<double>::infinity();
     }
     for (int it = 0; it < 60 && hi - lo > 1e-12 * lo; ++it) {
       const double mid = 0.5 * (lo + hi);
       (stable(mid) ? lo : hi) = mid;
     }
-    return lo;
+    return lo / rate;
   }
 }
 

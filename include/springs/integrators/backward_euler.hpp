@@ -24,7 +24,9 @@ namespace springs {
 /// only) solved matrix-free by conjugate gradients with a Jacobi (diagonal) preconditioner.
 /// Fixed particles (inverse mass 0) keep D = 0: their rows are left out of the system.
 /// Newton starts from the explicit guess D = dt M^{-1} F^n and stops when
-/// |R| <= newton_tolerance (|M D| + |dt F|) or after max_newton_iterations; for linear springs
+/// |R| <= newton_tolerance (|M D| + |dt F|), when |delta| <= newton_tolerance (|D| + |V^n|)
+/// (the residual's round-off floor, eps ks |X| per spring, can lie above the first test), or
+/// after max_newton_iterations; the state is then set from the last D. For linear springs
 /// along their axis the Jacobian is exact and one Newton step solves the system to the CG
 /// tolerance. Gravity is constant and the random force is treated explicitly (no Jacobian).
 ///
@@ -41,9 +43,9 @@ struct BackwardEuler {
   static constexpr bool symplectic = false;
   static constexpr bool unconditionally_stable = true;
 
-  double newton_tolerance = 1e-10;  ///< relative residual at which Newton stops [1]
+  double newton_tolerance = 1e-8;   ///< relative residual or update at which Newton stops [1]
   int max_newton_iterations = 20;   ///< Newton steps per time step at most
-  double cg_tolerance = 1e-12;      ///< relative residual at which CG stops [1]
+  double cg_tolerance = 1e-8;       ///< relative residual at which CG stops (an inexact Newton step) [1]
   long newton_iterations = 0;       ///< Newton steps taken so far (statistics)
   long cg_iterations = 0;           ///< CG iterations taken so far (statistics)
 
@@ -71,6 +73,7 @@ struct BackwardEuler {
     x0 = s.x;
     v0 = s.v;
     change.noalias() = dt * (s.inverse_mass.asDiagonal() * s.f);
+    bool small_update = false;
     for (int it = 0;; ++it) {
       s.v.noalias() = v0 + change;
       s.x.noalias() = x0 + dt * s.v;
@@ -79,11 +82,12 @@ struct BackwardEuler {
       residual.noalias() = dt * s.f - s.mass.asDiagonal() * change;
       for (Index i : fixed_) residual.row(i).setZero();
       const double scale = (s.mass.asDiagonal() * change).norm() + dt * s.f.norm();
-      if (residual.norm() <= newton_tolerance * scale || it == max_newton_iterations) break;
+      if (small_update || residual.norm() <= newton_tolerance * scale || it == max_newton_iterations) break;
       ++newton_iterations;
       jacobian_.assemble(model.forces, s, dt * dt, dt);
       solve(s, residual);  // residual <- delta
       change += residual;
+      small_update = residual.norm() <= newton_tolerance * (change.norm() + v0.norm());
     }
     model.colliders.apply(s, dt);
   }
