@@ -3,6 +3,7 @@
 /// stepped by leap-frog (Eqs. 32-33) for 1500 steps of dt = 0.1.
 
 #include "common/app.hpp"
+#include "common/time_step.hpp"
 
 #include <springs/integrators/integrator.hpp>
 #include <springs/io/csv_writer.hpp>
@@ -23,7 +24,8 @@ struct Ex1Definition {
   scenes::ThreeParticlesDefinition scene;
   std::string distribution = "uniform";  ///< uniform (MATLAB rand) or normal (the text's "Gaussian")
   std::string integrator = "leapfrog";
-  double dt = 0.1;        ///< time step [time]
+  app::TimeStep dt{0.1};  ///< time step [time], or auto
+  bool force = false;     ///< run even above the stability limit
   long steps = 1500;      ///< number of steps
   long sample_every = 1;  ///< CSV row every this many steps
   std::string out = "out/ex1_random";
@@ -58,18 +60,25 @@ int main(int argc, char** argv) {
     p.add("offset", d.scene.offset, "number subtracted from each random draw", "1", app::Range{});
     p.add("drag", d.scene.drag, "linear drag coefficient", "mass/time", app::Range::non_negative());
     p.add("distribution", d.distribution, "what rand draws", {"uniform", "normal"});
-    p.add("dt", d.dt, "time step", "time", app::Range::positive(10.0));
+    p.add_time_step("dt", d.dt, "time step", "time", app::Range::positive(10.0));
     p.add("steps", d.steps, "number of time steps", "steps", app::Range::closed(1, 1e9));
     p.add("sample-every", d.sample_every, "write a CSV row every this many steps", "steps", app::Range::closed(1, 1e9));
     p.add("integrator", d.integrator, "integrator", integrator_names());
+    p.add_flag("force", d.force, "run even with --dt above the integrator's stability limit");
     p.add_seed(d.scene.seed);
     p.add_text("out", d.out, "output folder");
     if (!p.parse(argc, argv)) return app::exit_ok;
     d.scene.distribution = d.distribution == "normal" ? RandomDistribution::normal : RandomDistribution::uniform;
     const IntegratorKind kind = parse_integrator(d.integrator);
+    // No springs: the only rate is the drag's, c = drag/m (an overdamped mode with omega = 0).
+    StabilityEstimate est;
+    est.damping_rate = d.scene.drag / d.scene.mass;
+    const auto step = app::resolve_time_step(d.dt, kind, est, d.force, 0.1);
+    std::cout << app::time_step_report(step) << "\n";
 
     const auto out = app::make_output_dir(d.out);
     Json summary = app::summary_head("ex1_random", p);
+    summary["stability"] = app::time_step_json(step);
     CsvWriter csv((out / "ex1_positions.csv").string(),
                   {"t [time]", "x1 [length]", "y1 [length]", "x2 [length]", "y2 [length]", "x3 [length]",
                    "y3 [length]", "E_k [energy]"});
@@ -83,7 +92,8 @@ int main(int argc, char** argv) {
     try {
       result = with_integrator(kind, [&](auto integrator) {
         RunSettings rs;
-        rs.dt = d.dt;
+        rs.dt = d.dt.value;
+        rs.stability_limit = step.limit;
         rs.steps = d.steps;
         rs.sample_every = 1;
         return run_synchronized(model, integrator, rs, [&](long n, double t, const Matrix2& v) {
@@ -121,7 +131,7 @@ int main(int argc, char** argv) {
     r["terminal_drift_velocity"] = d.scene.drag > 0 ? mean_force / d.scene.drag : std::nan("");
     r["velocity_variance_second_half"] = var_measured;
     if (d.scene.drag > 0) {
-      r["velocity_variance_stationary"] = stationary_velocity_variance(sigma2, d.scene.drag, d.scene.mass, d.dt);
+      r["velocity_variance_stationary"] = stationary_velocity_variance(sigma2, d.scene.drag, d.scene.mass, d.dt.value);
     }
     std::ostringstream a;
     a << "Three particles random-walk under the " << d.distribution << " random force and drag: rms displacement "

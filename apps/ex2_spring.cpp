@@ -4,6 +4,7 @@
 ///   d) rotating spring: angular momentum, length, angular velocity, equilibrium length.
 
 #include "common/app.hpp"
+#include "common/time_step.hpp"
 
 #include <springs/analysis/oscillation.hpp>
 #include <springs/analysis/rotating_spring.hpp>
@@ -31,7 +32,8 @@ struct Ex2Definition {
   scenes::TwoBodyDefinition body;
   std::string part = "all";                 ///< a, b, c, d or all
   std::string integrator = "leapfrog";      ///< for the time series of every part
-  double dt = 1e-3;                         ///< time step of the time series [time]
+  app::TimeStep dt{1e-3};                   ///< time step of the time series [time], or auto
+  bool force = false;                       ///< run the time series even above the stability limit
   double t_end = 10.0;                      ///< length of each part's time series [time]
   long sample_every = 10;                   ///< CSV row every this many steps
   double damped_kd = 0.5;                   ///< kd of part c [force time/length]
@@ -73,8 +75,8 @@ RunResult simulate(const scenes::TwoBodyDefinition& body, IntegratorKind kind, d
     rs.dt = dt;
     rs.steps = static_cast<long>(std::llround(t_end / dt));
     rs.sample_every = every;
-    rs.stability_limit = est.leapfrog_dt;
-    const EnergyGuard guard(model.energies(model.system.v), dt, est.leapfrog_dt);
+    rs.stability_limit = stable_time_step<decltype(integrator)>(est.omega_max, est.damping_rate);
+    const EnergyGuard guard(model.energies(model.system.v), dt, rs.stability_limit);
     const RunResult r = run_synchronized(model, integrator, rs, [&](long n, double t, const Matrix2& v) {
       guard.check(n, t, model.energies(v));
       sample(t, model, v);
@@ -96,7 +98,7 @@ Json part_a(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
   std::vector<double> t, len;
   double x_cm_drift = 0.0;
   const double x_cm0 = 0.5 * d.body.separation;
-  simulate(d.body, kind, d.dt, d.t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2&) {
+  simulate(d.body, kind, d.dt.value, d.t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2&) {
     t.push_back(time);
     len.push_back(spring_length(m));
     x_cm_drift = std::max(x_cm_drift, std::abs(m.system.centre_of_mass()[0] - x_cm0));
@@ -187,7 +189,7 @@ Json part_b(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
   const double period = scenes::two_body_period(d.body);
   std::vector<double> t, e;
   long n = 0;
-  simulate(d.body, kind, d.dt, d.t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2& v) {
+  simulate(d.body, kind, d.dt.value, d.t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2& v) {
     const Energies en = m.energies(v);
     t.push_back(time);
     e.push_back(en.total());
@@ -208,7 +210,7 @@ Json part_b(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
   std::ostringstream a;
   const auto& lf = sweep["leapfrog"]["largest_dt"];
   const auto& eu = sweep["euler"]["largest_dt"];
-  a << "With " << integrator_name(kind) << " at dt = " << d.dt << " the total energy " << e.front()
+  a << "With " << integrator_name(kind) << " at dt = " << d.dt.value << " the total energy " << e.front()
     << " varies by " << j["energy_variation_per_oscillation"].number() * 100
     << " % per oscillation: it is constant up to the integrator's bounded error. The largest dt with less than "
     << d.tolerance * 100 << " % variation per oscillation is "
@@ -233,7 +235,7 @@ Json part_c(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
     c.insert(c.end(), energy_columns.begin(), energy_columns.end());
     c.push_back("spring_length [length]");
     CsvWriter csv((out / "c_damped.csv").string(), c);
-    simulate(body, kind, d.dt, t_end, d.sample_every, [&](double time, const scenes::TwoBodyModel& m, const Matrix2& v) {
+    simulate(body, kind, d.dt.value, t_end, d.sample_every, [&](double time, const scenes::TwoBodyModel& m, const Matrix2& v) {
       const Energies en = m.energies(v);
       csv.row({time, en.kinetic, en.potential, en.spring, en.total(), spring_length(m)});
     });
@@ -292,7 +294,7 @@ Json part_d(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
   double j_min = std::numeric_limits<double>::infinity(), j_max = -j_min, j0 = 0.0, e0 = 0.0;
   double w_min = j_min, w_max = -j_min;
   long n = 0;
-  simulate(body, kind, d.dt, d.t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2& v) {
+  simulate(body, kind, d.dt.value, d.t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2& v) {
     const Vector2 r = m.system.x.row(1) - m.system.x.row(0);
     const Vector2 rdot = v.row(1) - v.row(0);
     const double omega = (r[0] * rdot[1] - r[1] * rdot[0]) / r.squaredNorm();  // (r x rdot)/|r|^2
@@ -389,7 +391,9 @@ int main(int argc, char** argv) {
           app::Range::non_negative());
     p.add("rotation-speed", d.rotation_speed, "initial speed of each mass in part d (opposite directions)",
           "length/time", app::Range::non_negative());
-    p.add("dt", d.dt, "time step of the time series", "time", app::Range::positive(1.0));
+    p.add_time_step("dt", d.dt, "time step of the time series (part b's sweep and part c's --decay-dts are not "
+                    "limited)", "time", app::Range::positive(1.0));
+    p.add_flag("force", d.force, "run the time series even with --dt above the integrator's stability limit");
     p.add("t-end", d.t_end, "simulated time of each part", "time", app::Range::positive(1e6));
     p.add("sample-every", d.sample_every, "write a CSV row every this many steps", "steps", app::Range::closed(1, 1e9));
     p.add("integrator", d.integrator, "integrator for the time series", integrator_names());
@@ -404,12 +408,31 @@ int main(int argc, char** argv) {
     if (!p.parse(argc, argv)) return app::exit_ok;
     parse_list(d.decay_dts, "decay-dts");  // validate before any output
     const IntegratorKind kind = parse_integrator(d.integrator);
+    // The stiffest mode over the parts that run (part c has its own damping); --dt is checked
+    // against the lowest limit among them.
+    const bool all = d.part == "all";
+    StabilityEstimate est;
+    double lowest = std::numeric_limits<double>::infinity();
+    for (const std::string part : {"a", "b", "c", "d"}) {
+      if (!all && d.part != part) continue;
+      scenes::TwoBodyDefinition body = d.body;
+      if (part == "c") body.kd = d.damped_kd;
+      const auto model = scenes::make_two_body(body);
+      const auto e = estimate_stability(model.system, model.forces.get<SpringForce>().springs);
+      const double limit = stable_time_step(kind, e);
+      if (limit < lowest || lowest == std::numeric_limits<double>::infinity()) {
+        lowest = limit;
+        est = e;
+      }
+    }
+    const auto step = app::resolve_time_step(d.dt, kind, est, d.force, 1e-3);
+    std::cout << app::time_step_report(step) << "\n";
 
     const auto out = app::make_output_dir(d.out);
     Json summary = app::summary_head("ex2_spring", p);
+    summary["stability"] = app::time_step_json(step);
     summary["note"] = "ex2 draws no random numbers; the seed is recorded for uniformity";
     Json& results = summary["results"];
-    const bool all = d.part == "all";
     try {
       if (all || d.part == "a") results["a"] = part_a(d, kind, out);
       if (all || d.part == "b") results["b"] = part_b(d, kind, out);

@@ -31,12 +31,12 @@ struct PartDefault {
 
 std::vector<PartDefault> part_defaults(const std::string& part, scenes::SlidingObjectDefinition& d,
                                        app::SlideSettings& s) {
-  if (part == "a") return {{"kd", &d.kd, 5.0}, {"dt", &s.dt, 0.01}, {"v0", &d.v0, 5.0}};
+  if (part == "a") return {{"kd", &d.kd, 5.0}, {"dt", &s.dt.value, 0.01}, {"v0", &d.v0, 5.0}};
   if (part == "b") {
     return {{"mass", &d.mass, 1.0}, {"g", &d.g, 10.0}, {"ks", &d.ks, 1000.0}, {"kd", &d.kd, 50.0},
-            {"L", &d.spacing, 1.0}, {"R", &d.surface.radius, 0.75}, {"v0", &d.v0, 10.0}, {"dt", &s.dt, 0.005}};
+            {"L", &d.spacing, 1.0}, {"R", &d.surface.radius, 0.75}, {"v0", &d.v0, 10.0}, {"dt", &s.dt.value, 0.005}};
   }
-  return {{"kd", &d.kd, 5.0},         {"dt", &s.dt, 0.01},    {"v0", &d.v0, 4.0},
+  return {{"kd", &d.kd, 5.0},         {"dt", &s.dt.value, 0.01},    {"v0", &d.v0, 4.0},
           {"drop-height", &d.drop_height, 3.0}, {"spin", &d.spin, 2.0}, {"vy0", &d.vy0, 0.0},
           {"circles", nullptr, 60.0, &d.surface.count}};
 }
@@ -57,7 +57,7 @@ Json settings_json(const scenes::SlidingObjectDefinition& d, const app::SlideSet
   j["vy0"] = d.vy0;
   j["spin"] = d.spin;
   j["drop_height"] = d.drop_height;
-  j["dt"] = s.dt;
+  j["dt"] = s.dt.value;
   j["t_end"] = s.t_end;
   return j;
 }
@@ -97,10 +97,11 @@ int main(int argc, char** argv) {
           *pd.target = pd.value;
         }
       }
-      app::choose_time_step(scenes::make_sliding_object(d), s);
+      app::resolve_slide_time_step(scenes::make_sliding_object(d), s);
       defs.push_back(d);
       settings.push_back(s);
     }
+    if (parts.size() == 1) base_settings.dt = settings.front().dt;  // summary.json: the dt used
 
     const auto out = app::make_output_dir(out_dir);
     Json summary = app::summary_head("ex4_macro", p);

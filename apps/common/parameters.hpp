@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -55,6 +56,13 @@ struct Range {
   }
 };
 
+/// A time step that may be given as a number or as "auto" (a safety fraction of the stability
+/// limit, worked out by the app from the scene and the integrator; see time_step.hpp).
+struct TimeStep {
+  double value = 0.0;      ///< the step [time]; with automatic, set by the app before any output
+  bool automatic = false;  ///< "auto" was asked for
+};
+
 enum class Source { default_value, scenario, command_line };
 
 inline const char* source_name(Source s) {
@@ -87,6 +95,19 @@ class Parameters {
   /// An integer parameter (counts, sizes).
   void add(const std::string& name, long& target, const std::string& help, const std::string& unit, Range range) {
     auto* opt = app_.add_option("--" + name, target, describe(help, unit, std::to_string(target), range.text()));
+    entries_.push_back(Entry{name, unit, &target, range, {}, opt});
+  }
+
+  /// A time step: a number in `range` or "auto". summary.json records the number actually used,
+  /// with source "auto" when it was worked out.
+  void add_time_step(const std::string& name, TimeStep& target, const std::string& help, const std::string& unit,
+                     Range range) {
+    const std::string where = "option --" + name;
+    auto* opt = app_.add_option_function<std::string>(
+        "--" + name, [&target, where](const std::string& text) { target = parse_time_step(text, where); },
+        describe(help + "; auto = a safety fraction of the integrator's stability limit", unit,
+                 io::format_number(target.value), range.text() + " or auto"));
+    opt->type_name("NUMBER|auto");
     entries_.push_back(Entry{name, unit, &target, range, {}, opt});
   }
 
@@ -161,17 +182,21 @@ class Parameters {
       else if (const auto* u = std::get_if<std::uint64_t*>(&e.target)) out[key(e.name)] = std::to_string(**u);
       else if (const auto* s = std::get_if<std::string*>(&e.target)) out[key(e.name)] = **s;
       else if (const auto* b = std::get_if<bool*>(&e.target)) out[key(e.name)] = **b;
+      else if (const auto* t = std::get_if<TimeStep*>(&e.target)) out[key(e.name)] = (*t)->value;
     }
     return out;
   }
   io::Json sources_json() const {
     io::Json out = io::Json::object();
-    for (const auto& e : entries_) out[key(e.name)] = source_name(e.source);
+    for (const auto& e : entries_) {
+      const auto* t = std::get_if<TimeStep*>(&e.target);
+      out[key(e.name)] = t && (*t)->automatic ? "auto" : source_name(e.source);
+    }
     return out;
   }
 
  private:
-  using Target = std::variant<double*, long*, std::uint64_t*, std::string*, bool*>;
+  using Target = std::variant<double*, long*, std::uint64_t*, std::string*, bool*, TimeStep*>;
   struct Entry {
     std::string name;
     std::string unit;
@@ -188,6 +213,17 @@ class Parameters {
     if (!unit.empty()) text += " [" + unit + "]";
     text += " (default " + shown + "; " + allowed + ")";
     return text;
+  }
+
+  /// "auto" or a number (the whole text), for --dt and the scenario's dt.
+  static TimeStep parse_time_step(const std::string& text, const std::string& where) {
+    if (text == "auto") return TimeStep{0.0, true};
+    char* end = nullptr;
+    const double x = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0') {
+      throw UsageError(where + ": value '" + text + "' is not allowed (allowed: a number or auto)");
+    }
+    return TimeStep{x, false};
   }
 
   /// Scenario keys use underscores where options use dashes: --t-end is t_end.
@@ -209,6 +245,8 @@ class Parameters {
     };
     if (const auto* d = std::get_if<double*>(&e.target)) {
       if (!e.range.contains(**d)) fail(io::format_number(**d), e.range.text());
+    } else if (const auto* t = std::get_if<TimeStep*>(&e.target)) {
+      if (!(*t)->automatic && !e.range.contains((*t)->value)) fail(io::format_number((*t)->value), e.range.text() + " or auto");
     } else if (const auto* l = std::get_if<long*>(&e.target)) {
       if (!e.range.contains(static_cast<double>(**l))) fail(std::to_string(**l), e.range.text());
     } else if (const auto* s = std::get_if<std::string*>(&e.target)) {
@@ -267,6 +305,14 @@ class Parameters {
       } else if (auto* b = std::get_if<bool*>(&e.target)) {
         if (!node.is_boolean()) throw UsageError(where + " must be true or false");
         **b = node.as_boolean()->get();
+      } else if (auto* t = std::get_if<TimeStep*>(&e.target)) {
+        if (node.is_string() && node.as_string()->get() == "auto") {
+          **t = TimeStep{0.0, true};
+        } else if (node.is_number()) {
+          **t = TimeStep{node.is_integer() ? static_cast<double>(node.as_integer()->get()) : node.as_floating_point()->get(), false};
+        } else {
+          throw UsageError(where + " must be a number or \"auto\"");
+        }
       }
       e.source = Source::scenario;
       check(e, "scenario " + path + " line " + std::to_string(line) + ": key '" + name + "'");

@@ -5,10 +5,11 @@
 /// and its summary.
 
 #include "parameters.hpp"
+#include "time_step.hpp"
 
 #include <springs/analysis/friction.hpp>
 #include <springs/diagnostics.hpp>
-#include <springs/integrators/leapfrog.hpp>
+#include <springs/integrators/integrator.hpp>
 #include <springs/io/csv_writer.hpp>
 #include <springs/io/json.hpp>
 #include <springs/scenes/sliding_object.hpp>
@@ -25,10 +26,12 @@ namespace springs::app {
 
 /// How a slide is run and judged. Defaults are exercise 3's.
 struct SlideSettings {
-  double dt = 0.002;         ///< time step asked for; the output is sampled at this step [time]
+  TimeStep dt{0.002};        ///< time step asked for, or auto; the output is sampled at this step [time]
+  std::string integrator = "leapfrog";  ///< integrator name (integrator_names())
+  bool force = false;        ///< run even when dt/substeps is not below the stability limit
   double t_end = 100.0;      ///< longest simulated time; most runs end earlier [time]
   long sample_every = 10;    ///< CSV row every this many steps of dt
-  long substeps = 0;         ///< leap-frog steps per dt; 0 = as few as keep dt/substeps stable
+  long substeps = 0;         ///< integrator steps per dt; 0 = as few as keep dt/substeps stable
   double stop_speed = 0.05;  ///< the object has stopped when |v_cm| falls below this [length/time]
   double fit_skip = 0.0;     ///< time after the first contact left out of the friction fit [time]
 };
@@ -58,8 +61,10 @@ inline void add_slide_options(Parameters& p, scenes::SlidingObjectDefinition& d,
         Range::non_negative(1e4));
   p.add("clearance", d.clearance, "gap between the bottom row and the circle tops at rest", "length",
         Range::non_negative(1));
-  p.add("dt", s.dt, "time step (output sampling step)", "time", Range::positive(1));
-  p.add("substeps", s.substeps, "leap-frog steps per dt; 0 = as few as the stability limit allows", "steps",
+  p.add_time_step("dt", s.dt, "time step (output sampling step)", "time", Range::positive(1));
+  p.add("integrator", s.integrator, "integrator", integrator_names());
+  p.add_flag("force", s.force, "run even when dt/substeps is not below the integrator's stability limit");
+  p.add("substeps", s.substeps, "integrator steps per dt; 0 = as few as the stability limit allows", "steps",
         Range::closed(0, 1e5));
   p.add("t-end", s.t_end, "longest simulated time (the run ends earlier when the object leaves or stops)", "time",
         Range::positive(1e6));
@@ -74,36 +79,54 @@ inline void add_slide_options(Parameters& p, scenes::SlidingObjectDefinition& d,
 /// The time step actually integrated with, and why.
 struct TimeStepChoice {
   StabilityEstimate estimate;  ///< of the object's springs at rest
-  long substeps = 1;           ///< leap-frog steps per dt
+  IntegratorKind integrator = IntegratorKind::leapfrog;
+  double limit = 0.0;          ///< the integrator's largest stable dt (stability.hpp) [time]
+  long substeps = 1;           ///< integrator steps per dt
   double dt_used = 0.0;        ///< dt / substeps [time]
 };
 
-/// Leap-frog with the damping force from V^{n-1/2} is stable while dt < estimate.leapfrog_dt
-/// (stability.hpp). With --substeps 0 the step is split into the fewest equal substeps below
-/// 0.9 of the limit (a margin for the contacts and for the estimate's linearisation); an explicit
-/// --substeps that leaves dt/substeps at or above the limit is refused, since the run would only
-/// write growing garbage.
+/// The integrator is stable while dt/substeps < its limit (stable_time_step, stability.hpp).
+/// With --substeps 0 the step is split into the fewest equal substeps below 0.9 of the limit
+/// (a margin for the contacts and for the estimate's linearisation); an explicit --substeps
+/// that leaves dt/substeps at or above the limit is refused, since the run would only write
+/// growing garbage, unless --force.
 inline TimeStepChoice choose_time_step(const scenes::SlidingObjectModel& m, const SlideSettings& s) {
   TimeStepChoice c;
   c.estimate = scenes::sliding_object_stability(m);
-  const double limit = c.estimate.leapfrog_dt;
-  if (s.substeps == 0) {
-    c.substeps = std::isfinite(limit) ? std::max(1L, static_cast<long>(std::ceil(s.dt / (0.9 * limit)))) : 1L;
+  c.integrator = parse_integrator(s.integrator);
+  c.limit = stable_time_step(c.integrator, c.estimate);
+  const double limit = c.limit;
+  if (s.substeps == 0 && limit > 0.0) {
+    c.substeps = std::isfinite(limit) ? std::max(1L, static_cast<long>(std::ceil(s.dt.value / (0.9 * limit)))) : 1L;
   } else {
-    c.substeps = s.substeps;
-    if (!(s.dt / static_cast<double>(c.substeps) < limit)) {
-      const long need = static_cast<long>(std::ceil(s.dt / (0.9 * limit)));
+    c.substeps = std::max(1L, s.substeps);
+    if (!(s.dt.value / static_cast<double>(c.substeps) < limit) && !s.force) {
       std::ostringstream msg;
-      msg << "dt/substeps = " << s.dt / static_cast<double>(c.substeps)
-          << " is not below the leap-frog stability limit " << limit << " of the damped springs (omega_max = "
-          << c.estimate.omega_max << "/time, damping rate " << c.estimate.damping_rate
-          << "/time: dt^2 omega^2 + 2 dt c < 4 fails), so the run would blow up; use --substeps " << need
-          << " (or 0 for automatic), or --dt " << 0.9 * limit * static_cast<double>(c.substeps) << " or less";
+      msg << "dt/substeps = " << s.dt.value / static_cast<double>(c.substeps) << " is not below the "
+          << s.integrator << " stability limit " << limit << " of the springs (omega_max = " << c.estimate.omega_max
+          << "/time, damping rate " << c.estimate.damping_rate << "/time), so the run would blow up; ";
+      if (limit > 0.0) {
+        const long need = static_cast<long>(std::ceil(s.dt.value / (0.9 * limit)));
+        msg << "use --substeps " << need << " (or 0 for automatic), or --dt "
+            << 0.9 * limit * static_cast<double>(c.substeps) << " or less, or --dt auto";
+      } else {
+        msg << "choose another --integrator";
+      }
+      msg << ", or --force to run anyway";
       throw UsageError(msg.str());
     }
   }
-  c.dt_used = s.dt / static_cast<double>(c.substeps);
+  c.dt_used = s.dt.value / static_cast<double>(c.substeps);
   return c;
+}
+
+/// Resolves --dt auto (auto_safety_fraction of the integrator's limit, time_step.hpp) into
+/// s.dt.value, then checks the step as choose_time_step does: call before any output.
+inline TimeStepChoice resolve_slide_time_step(const scenes::SlidingObjectModel& m, SlideSettings& s) {
+  if (s.dt.automatic) {
+    resolve_time_step(s.dt, parse_integrator(s.integrator), scenes::sliding_object_stability(m), s.force, 0.002);
+  }
+  return choose_time_step(m, s);
 }
 
 /// One slide and what was measured.
@@ -133,7 +156,7 @@ inline const std::vector<std::string>& slide_csv_columns() {
   return columns;
 }
 
-/// Runs one slide with leap-frog until the object leaves the surface, stops, or t_end; writes a
+/// Runs one slide with the chosen integrator until the object leaves the surface, stops, or t_end; writes a
 /// CSV row every sample_every steps of dt when `csv` is given. Samples vx_cm at every dt for the
 /// friction fit (buffers reserved up front, so the loop does not allocate) and E_tot for the
 /// drift. Throws SimulationError if the state stops being finite.
@@ -145,12 +168,12 @@ inline SlideOutcome run_slide(const scenes::SlidingObjectDefinition& d, const Sl
   out.step = choose_time_step(model, s);
   auto& surface = model.colliders.get<CircleSurface>();
   const long k = out.step.substeps;
-  const long user_steps = std::max(1L, static_cast<long>(std::llround(s.t_end / s.dt)));
+  const long user_steps = std::max(1L, static_cast<long>(std::llround(s.t_end / s.dt.value)));
   RunSettings rs;
   rs.dt = out.step.dt_used;
   rs.steps = user_steps * k;
   rs.sample_every = k;
-  rs.stability_limit = out.step.estimate.leapfrog_dt;
+  rs.stability_limit = out.step.limit;
 
   std::vector<double> t_series, vx_series;
   const std::size_t capacity = static_cast<std::size_t>(std::min(user_steps + 1, 1L << 24));
@@ -168,8 +191,7 @@ inline SlideOutcome run_slide(const scenes::SlidingObjectDefinition& d, const Sl
   double angle = 0.0;
   bool moving = false;
   scenes::SlideState state = scenes::SlideState::sliding;
-  LeapFrog integrator;
-  out.run = run_synchronized(model, integrator, rs, [&](long step, double t, const Matrix2& v) {
+  const auto observe = [&](long step, double t, const Matrix2& v) {
     const long n = step / k;
     const Vector2 vcm = model.system.centre_of_mass_velocity(v);
     if (out.first_contact_time < 0.0 && surface.contacts > 0) out.first_contact_time = t;
@@ -213,7 +235,9 @@ inline SlideOutcome run_slide(const scenes::SlidingObjectDefinition& d, const Sl
       csv->row(row, 12);
     }
     return state == scenes::SlideState::sliding;
-  });
+  };
+  out.run = with_integrator(out.step.integrator,
+                            [&](auto integrator) { return run_synchronized(model, integrator, rs, observe); });
   if (out.run.status == RunStatus::interrupted) {
     out.end = "interrupted";
   } else if (state != scenes::SlideState::sliding) {
@@ -267,6 +291,8 @@ inline io::Json slide_json(const SlideOutcome& o, const scenes::SlidingObjectDef
   st["omega_max"] = o.step.estimate.omega_max;
   st["damping_rate"] = o.step.estimate.damping_rate;
   st["leapfrog_dt_limit"] = o.step.estimate.leapfrog_dt;
+  st["integrator"] = integrator_name(o.step.integrator);
+  st["dt_limit"] = o.step.limit;
   st["substeps"] = o.step.substeps;
   st["dt_used"] = o.step.dt_used;
   j["stability"] = st;
@@ -295,7 +321,8 @@ inline io::Json slide_json(const SlideOutcome& o, const scenes::SlidingObjectDef
 inline std::string slide_report(const SlideOutcome& o, const scenes::SlidingObjectDefinition& d) {
   std::ostringstream s;
   s << "stability: omega_max = " << o.step.estimate.omega_max << "/time, damping rate "
-    << o.step.estimate.damping_rate << "/time, leap-frog limit dt < " << o.step.estimate.leapfrog_dt << "; dt = "
+    << o.step.estimate.damping_rate << "/time, " << integrator_name(o.step.integrator) << " limit dt < "
+    << o.step.limit << "; dt = "
     << o.step.dt_used * static_cast<double>(o.step.substeps) << " in " << o.step.substeps << " substep(s)\n";
   s << "end: " << o.end << " at t = " << o.run.time << " (" << o.contacts << " contacts); rotation "
     << o.angle_final << " rad, largest " << o.angle_max << " rad"

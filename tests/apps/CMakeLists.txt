@@ -34,7 +34,10 @@ springs_app_test(NAME ex1.scenario APP ex1_random ARGS --scenario ${S}/ex1_rando
 springs_app_test(NAME ex1.normal_drifts APP ex1_random ARGS --distribution normal --steps 3000
   CHECKS "abs(s['results']['velocity_mean_second_half'][0] - 2.5) < 0.5")
 springs_app_test(NAME ex1.bad_dt APP ex1_random ARGS --dt -1 EXPECT_CODE 2
-  STDERR_REGEX "option --dt: value -1 is not allowed .allowed: .0, 10..\n" NO_OUTPUT)
+  STDERR_REGEX "option --dt: value -1 is not allowed .allowed: .0, 10. or auto.\n" NO_OUTPUT)
+springs_app_test(NAME ex1.dt_auto APP ex1_random ARGS --dt auto --steps 100
+  CHECKS "s['stability']['auto']" "s['parameter_sources']['dt'] == 'auto'"
+         "abs(s['parameters']['dt'] - 0.5 * 2 / 0.1) < 1e-6" "s['stability']['dt_limit'] > 19.99")
 springs_app_test(NAME ex1.bad_choice APP ex1_random ARGS --distribution gauss EXPECT_CODE 2
   STDERR_REGEX "option --distribution: value 'gauss' is not allowed \\(allowed: uniform, normal\\)" NO_OUTPUT)
 springs_app_test(NAME ex1.unknown_option APP ex1_random ARGS --frobnicate 3 EXPECT_CODE 2
@@ -64,7 +67,14 @@ springs_app_test(NAME ex2.bad_scenario_type APP ex2_spring ARGS --scenario ${CMA
   EXPECT_CODE 2 STDERR_REGEX "bad_type.toml line 2: key 'dt' must be a number" NO_OUTPUT)
 springs_app_test(NAME ex2.bad_scenario_range APP ex2_spring ARGS --scenario ${CMAKE_CURRENT_SOURCE_DIR}/bad_range.toml
   EXPECT_CODE 2 STDERR_REGEX "bad_range.toml line 2: key 'ks': value -3 is not allowed .allowed: .0, inf..\n" NO_OUTPUT)
-springs_app_test(NAME ex2.blow_up_reported APP ex2_spring ARGS --part a --dt 0.5 EXPECT_CODE 3
+springs_app_test(NAME ex2.unstable_dt_refused APP ex2_spring ARGS --part a --dt 0.5 EXPECT_CODE 2
+  STDERR_REGEX "--dt 0.5 is not below the stability limit 0.447214 of leapfrog.*--force to run anyway" NO_OUTPUT)
+springs_app_test(NAME ex2.euler_refused APP ex2_spring ARGS --part a --integrator euler EXPECT_CODE 2
+  STDERR_REGEX "--dt 0.001 is not below the stability limit 0 of euler" NO_OUTPUT)
+springs_app_test(NAME ex2.dt_auto_rk4 APP ex2_spring ARGS --part a --t-end 3 --dt auto --integrator rk4
+  CHECKS "s['parameter_sources']['dt'] == 'auto'" "abs(s['parameters']['dt'] - 0.5 * 2 * 2 ** 0.5 / 20 ** 0.5) < 1e-6"
+         "abs(s['stability']['dt_limit'] - 2 * 2 ** 0.5 / 20 ** 0.5) < 1e-6" "s['status'] == 'completed'")
+springs_app_test(NAME ex2.blow_up_reported APP ex2_spring ARGS --part a --dt 0.5 --force EXPECT_CODE 3
   STDERR_REGEX "runaway energy at step [1-9][0-9]* .t = [0-9.e+-]+.: total energy .*above the estimated stability limit 0.447"
   CHECKS "s['status'] == 'failed'" "s['failed_at_step'] > 0")
 
@@ -87,6 +97,9 @@ springs_app_test(NAME ex3.sweep APP ex3_micro ARGS --sweep --surfaces 5
   CHECKS "len(s['results']['by_v0']) == 3" "s['results']['by_v0'][2]['runs'] == 5"
          "s['results']['failed_runs'] == 0"
          "s['results']['velocity_dependence']['ci95'][0] < s['results']['velocity_dependence']['slope_dmu_dv0'] < s['results']['velocity_dependence']['ci95'][1]")
+springs_app_test(NAME ex3.rk4 APP ex3_micro ARGS --v0 7 --integrator rk4
+  CHECKS "s['results']['stability']['integrator'] == 'rk4'" "s['results']['end'] == 'left_surface'"
+         "0.05 < s['results']['friction']['mu'] < 0.4")
 springs_app_test(NAME ex3.bad_sweep_list APP ex3_micro ARGS --sweep --sweep-v0 3,x EXPECT_CODE 2
   STDERR_REGEX "option --sweep-v0: value 'x' is not allowed" NO_OUTPUT)
 
@@ -100,6 +113,13 @@ springs_app_test(NAME ex4.part_b APP ex4_macro ARGS --part b
          "0.005 < s['results']['b']['stability']['leapfrog_dt_limit'] < 0.0055"
          "s['results']['b']['stability']['substeps'] == 2" "s['results']['b']['end'] == 'left_surface'")
 springs_app_test(NAME ex4.part_b_unstable_refused APP ex4_macro ARGS --part b --dt 0.006 --substeps 1
-  EXPECT_CODE 2 STDERR_REGEX "dt/substeps = 0.006 is not below the leap-frog stability limit 0.0052" NO_OUTPUT)
+  EXPECT_CODE 2 STDERR_REGEX "dt/substeps = 0.006 is not below the leapfrog stability limit 0.0052" NO_OUTPUT)
+springs_app_test(NAME ex4.part_b_backward_euler_large_dt APP ex4_macro ARGS --part b --integrator backward-euler --dt 0.05 --substeps 1
+  CHECKS "s['results']['b']['stability']['integrator'] == 'backward-euler'" "s['results']['b']['stability']['substeps'] == 1"
+         "s['results']['b']['stability']['dt_limit'] is None" "s['results']['b']['end'] == 'left_surface'")
+springs_app_test(NAME ex4.part_b_verlet_auto APP ex4_macro ARGS --part b --integrator verlet --dt auto
+  CHECKS "s['parameter_sources']['dt'] == 'auto'" "s['results']['b']['stability']['substeps'] == 1"
+         "abs(s['results']['b']['settings']['dt'] - 0.5 * s['results']['b']['stability']['dt_limit']) < 1e-9"
+         "s['results']['b']['end'] == 'left_surface'")
 springs_app_test(NAME ex4.part_c_tumbles APP ex4_macro ARGS --scenario ${S}/ex4c_tumble.toml
   CHECKS "s['results']['c']['tumbled']" "s['results']['c']['first_contact_time'] > 0.3")
