@@ -179,7 +179,12 @@ int main(int argc, char** argv) {
     p.add_text("out", out_dir, "output folder");
     if (!p.parse(argc, argv)) return app::exit_ok;
     if (sweep) parse_speeds(sweep_speeds);  // validate before any output
-    app::resolve_slide_time_step(scenes::make_sliding_object(d), s);  // --dt auto; refuse an unstable dt before any output
+    const auto step = app::resolve_slide_time_step(scenes::make_sliding_object(d), s);  // --dt auto; refuse an unstable dt
+    if (sweep) {
+      std::cout << "stability: omega_max = " << step.estimate.omega_max << "/time, damping rate "
+                << step.estimate.damping_rate << "/time, " << s.integrator << " limit dt < " << step.limit
+                << "; dt = " << s.dt.value << " in " << step.substeps << " substep(s)\n";
+    }
 
     const auto out = app::make_output_dir(out_dir);
     Json summary = app::summary_head("ex3_micro", p);

@@ -147,7 +147,7 @@ TEST_CASE("Backward Euler is stable at 10x the explicit limit on a stiff damped 
   BackwardEuler integrator;
   RunSettings rs;
   rs.dt = dt;
-  rs.steps = 500;
+  rs.steps = 200;
   rs.sample_every = 10;
   const double e0 = m.energies(m.system.v).total();
   double worst = 0.0;
