@@ -173,7 +173,12 @@ int main(int argc, char** argv) {
     app::validate_frame_options(frames);
     if (sweep && frames.enabled) throw app::UsageError("option --frames: not available with --sweep (frames are of a single run)");
     if (sweep) parse_speeds(sweep_speeds);  // validate before any output
-    app::choose_time_step(scenes::make_sliding_object(d), s);  // refuse an unstable dt before any output
+    const auto step = app::resolve_slide_time_step(scenes::make_sliding_object(d), s);  // --dt auto; refuse an unstable dt
+    if (sweep) {
+      std::cout << "stability: omega_max = " << step.estimate.omega_max << "/time, damping rate "
+                << step.estimate.damping_rate << "/time, " << s.integrator << " limit dt < " << step.limit
+                << "; dt = " << s.dt.value << " in " << step.substeps << " substep(s)\n";
+    }
 
     const auto out = app::make_output_dir(out_dir);
     Json summary = app::summary_head("ex3_micro", p);
