@@ -113,10 +113,11 @@ double triad_bandwidth(std::size_t n, int threads) {
 }
 
 /// Bytes one call moves to and from memory at the least, for a lattice of n particles and s
-/// springs: the SpringList streams 32 bytes per spring (other index, rest length, ks, kd) and
-/// 8 per particle (offset); the kernel reads x and v and reads and writes f, 16 bytes each in 2D.
-/// The step adds the leap-frog update (read f, 1/m, v, x; write v, x) and zeroing f.
-double force_bytes(double n, double s) { return 32.0 * s + (8.0 + 4.0 * 16.0) * n; }
+/// springs. The lattice takes SpringForce's diagonal kernel with uniform parameters: it streams an
+/// 8-byte empty-slot mask per spring, reads x and v and reads and writes f once, 16 bytes each in
+/// 2D (its force window stays in cache). The step adds the leap-frog update (read f, 1/m, v, x;
+/// write v, x) and zeroing f.
+double force_bytes(double n, double s) { return 8.0 * s + 4.0 * 16.0 * n; }
 double step_bytes(double n, double s) { return force_bytes(n, s) + (16.0 + 8.0 + 4.0 * 16.0 + 16.0) * n; }
 
 }  // namespace
