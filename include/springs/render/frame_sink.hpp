@@ -36,9 +36,11 @@ struct FrameTimings {
 };
 
 /// Writes the images pushed to it as DIRECTORY/frame_000000.png, frame_000001.png, ... The PNG
-/// encoding runs on one worker thread; push() copies the image into one of `queue_capacity`
-/// preallocated slots and returns at once, blocking only while every slot waits to be encoded.
-/// An error on the worker (say a full disk) is rethrown by the next push() or finish().
+/// encoding runs on `encoder_threads` worker threads (2 by default: with the drawing thread they
+/// keep both cores of a small machine busy); push() copies the image into one of
+/// `queue_capacity` preallocated slots and returns at once, blocking only while the next slot
+/// still waits to be encoded. An error on a worker (say a full disk) is rethrown by the next
+/// push() or finish().
 ///
 /// push() and finish() are meant for one thread (the simulation's). The destructor finishes too,
 /// but as it must not throw it only prints a pending worker error to std::cerr: call finish()
@@ -48,8 +50,12 @@ class FrameSink {
   /// Creates `directory` (and its parents) if needed. `queue_capacity` >= 1 images wait at most;
   /// `compression_level` is the zlib level of write_png.
   explicit FrameSink(std::string directory, int queue_capacity = 4,
-                     int compression_level = default_png_compression_level)
+                     int compression_level = default_png_compression_level, int encoder_threads = 2)
       : directory_(std::move(directory)), compression_level_(compression_level) {
+    if (encoder_threads < 1) {
+      throw std::invalid_argument("FrameSink: need at least one encoder thread, got " +
+                                  std::to_string(encoder_threads));
+    }
     if (queue_capacity < 1) {
       throw std::invalid_argument("FrameSink: queue capacity must be at least 1, got " +
                                   std::to_string(queue_capacity));
@@ -64,8 +70,8 @@ class FrameSink {
       throw std::runtime_error("FrameSink: cannot create the frame directory '" + directory_ + "'" +
                                (error ? ": " + error.message() : std::string()));
     }
-    slots_.resize(static_cast<std::size_t>(queue_capacity));
-    worker_ = std::thread([this] { run(); });
+    slots_.resize(static_cast<std::size_t>(std::max(queue_capacity, encoder_threads)));
+    for (int k = 0; k < encoder_threads; ++k) workers_.emplace_back([this] { run(); });
   }
 
   FrameSink(const FrameSink&) = delete;
@@ -87,17 +93,18 @@ class FrameSink {
     rethrow_worker_error();
     if (finished_) throw std::logic_error("FrameSink: push() after finish()");
     const auto wait_start = std::chrono::steady_clock::now();
-    slot_freed_.wait(lock, [this] { return queued_ < slots_.size() || worker_error_; });
+    slot_freed_.wait(lock, [this] { return slots_[next_fill_].state == SlotState::free || worker_error_; });
     timings_.wait_milliseconds += milliseconds_since(wait_start);
     rethrow_worker_error();
-    // The slot after the queued ones is not the worker's: it only reads slots inside the queue.
-    Slot& slot = slots_[(first_ + queued_) % slots_.size()];
+    // A free slot is nobody else's: the workers only touch queued slots.
+    Slot& slot = slots_[next_fill_];
     lock.unlock();
     slot.image = image;  // same size as last time: copies without allocating
     lock.lock();
     slot.frame = timings_.frames++;
+    slot.state = SlotState::queued;
+    next_fill_ = (next_fill_ + 1) % slots_.size();
     timings_.draw_milliseconds += draw_milliseconds;
-    ++queued_;
     frame_queued_.notify_one();
   }
 
@@ -108,8 +115,10 @@ class FrameSink {
       std::lock_guard<std::mutex> lock(mutex_);
       finished_ = true;
     }
-    frame_queued_.notify_one();
-    if (worker_.joinable()) worker_.join();
+    frame_queued_.notify_all();
+    for (auto& w : workers_) {
+      if (w.joinable()) w.join();
+    }
     std::lock_guard<std::mutex> lock(mutex_);
     rethrow_worker_error();
   }
@@ -130,9 +139,11 @@ class FrameSink {
   }
 
  private:
+  enum class SlotState { free, queued, encoding };
   struct Slot {
     Image image;
     long long frame = 0;
+    SlotState state = SlotState::free;
   };
 
   static double milliseconds_since(std::chrono::steady_clock::time_point start) {
@@ -143,13 +154,18 @@ class FrameSink {
     if (worker_error_) std::rethrow_exception(worker_error_);
   }
 
-  /// The worker: encodes the first queued slot outside the lock, then releases it.
+  /// A worker: takes the oldest queued slot, encodes it outside the lock, then frees it. Several
+  /// workers encode different frames at once; each frame has its own file, so their order of
+  /// completion does not matter.
   void run() {
     std::unique_lock<std::mutex> lock(mutex_);
     while (true) {
-      frame_queued_.wait(lock, [this] { return queued_ > 0 || finished_; });
-      if (queued_ == 0) return;  // finished and drained
-      const Slot& slot = slots_[first_];
+      frame_queued_.wait(lock, [this] { return slots_[next_take_].state == SlotState::queued || finished_ || worker_error_; });
+      if (worker_error_) return;
+      if (slots_[next_take_].state != SlotState::queued) return;  // finished and drained
+      Slot& slot = slots_[next_take_];
+      slot.state = SlotState::encoding;
+      next_take_ = (next_take_ + 1) % slots_.size();
       lock.unlock();
       const auto start = std::chrono::steady_clock::now();
       std::exception_ptr error;
@@ -160,31 +176,31 @@ class FrameSink {
       }
       const double elapsed = milliseconds_since(start);
       lock.lock();
+      slot.state = SlotState::free;
       if (error) {
-        worker_error_ = error;
-        slot_freed_.notify_one();
+        if (!worker_error_) worker_error_ = error;
+        slot_freed_.notify_all();
+        frame_queued_.notify_all();
         return;
       }
       timings_.encode_milliseconds += elapsed;
       ++timings_.frames_written;
-      first_ = (first_ + 1) % slots_.size();
-      --queued_;
-      slot_freed_.notify_one();
+      slot_freed_.notify_all();
     }
   }
 
   std::string directory_;
   int compression_level_;
-  std::vector<Slot> slots_;  ///< ring buffer: slots first_, first_ + 1, ... (queued_ of them) wait
-  std::size_t first_ = 0;
-  std::size_t queued_ = 0;
+  std::vector<Slot> slots_;    ///< ring buffer, filled and taken in order
+  std::size_t next_fill_ = 0;  ///< the slot push() fills next
+  std::size_t next_take_ = 0;  ///< the slot a worker takes next
   bool finished_ = false;
   std::exception_ptr worker_error_;
   FrameTimings timings_;
   mutable std::mutex mutex_;
   std::condition_variable frame_queued_;
   std::condition_variable slot_freed_;
-  std::thread worker_;  ///< last member: starts after, and is joined before, everything it uses
+  std::vector<std::thread> workers_;  ///< last member: start after, and are joined before, everything they use
 };
 
 }  // namespace springs::render

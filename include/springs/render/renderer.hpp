@@ -30,8 +30,8 @@ struct RendererSettings {
                                         ///< supersample x supersample blocks (anti-aliasing); 1 to 4
   Colour background = colours::background;  ///< colour of every pixel nothing is drawn on
   int circle_segments = 48;             ///< edges of the polygon that approximates a disc, >= 8
-  bool smooth_edges = true;             ///< 2D: anti-alias lines and disc rims with GL_LINE_SMOOTH
-                                        ///< (coverage blending), so supersample 1 still has clean edges
+  bool smooth_edges = true;             ///< 2D: anti-alias lines (GL_LINE_SMOOTH) and discs (a coverage
+                                        ///< texture), so supersample 1 still has clean edges
   int sphere_slices = 24;               ///< sphere mesh divisions around the axis (3D), >= 6
   int sphere_stacks = 16;               ///< sphere mesh divisions pole to pole (3D), >= 4
   Vector3 light_direction{0.3, 0.4, 1.0};  ///< towards the light, camera frame: x right, y up,
@@ -63,6 +63,7 @@ class Renderer {
         image_(settings_.width, settings_.height, settings_.background) {
     build_unit_circle();
     if constexpr (Dim == 3) build_unit_sphere();
+    if constexpr (Dim == 2) build_disc_texture();
     row_sums_.resize(static_cast<std::size_t>(context_.width()) * OsmesaContext::channels);
   }
 
@@ -74,6 +75,7 @@ class Renderer {
   /// Clears the frame to the background colour and sets up `camera`.
   void begin_frame(const Camera& camera) {
     frame_start_ = std::chrono::steady_clock::now();
+    if constexpr (Dim == 2) pixels_per_length_ = context_.height() / (2.0 * camera.half_height);
     context_.make_current();
     glViewport(0, 0, context_.width(), context_.height());
     const Colour& b = settings_.background;
@@ -120,14 +122,7 @@ class Renderer {
   /// rigid obstacle circles.
   void draw_circles(const Matrix<2>& centres, double radius, Colour colour) {
     static_assert(Dim == 2, "draw_circles draws 2D discs; use draw_particles for spheres in 3D");
-    begin_batch();
-    for (Index i = 0; i < centres.rows(); ++i) add_disc(centres(i, 0), centres(i, 1), radius, colour);
-    flush_batch(GL_TRIANGLES);
-    if (smooth()) {
-      begin_batch();
-      for (Index i = 0; i < centres.rows(); ++i) add_rim(centres(i, 0), centres(i, 1), radius, colour);
-      flush_lines(1.0);
-    }
+    draw_discs(centres.rows(), radius, [&](Index i) { return Disc{centres(i, 0), centres(i, 1), radius, colour}; });
   }
 
   /// Filled discs of radius radii[i] [length] at centres.row(i) [length] (2D only).
@@ -137,14 +132,8 @@ class Renderer {
       throw std::invalid_argument("draw_circles: " + std::to_string(radii.size()) + " radii for " +
                                   std::to_string(centres.rows()) + " centres");
     }
-    begin_batch();
-    for (Index i = 0; i < centres.rows(); ++i) add_disc(centres(i, 0), centres(i, 1), radii[i], colour);
-    flush_batch(GL_TRIANGLES);
-    if (smooth()) {
-      begin_batch();
-      for (Index i = 0; i < centres.rows(); ++i) add_rim(centres(i, 0), centres(i, 1), radii[i], colour);
-      flush_lines(1.0);
-    }
+    draw_discs(centres.rows(), radii.size() ? radii.maxCoeff() : 0.0,
+               [&](Index i) { return Disc{centres(i, 0), centres(i, 1), radii[i], colour}; });
   }
 
   /// Every spring of `springs` as a line `line_width` [output pixels] wide between the positions
@@ -187,14 +176,7 @@ class Renderer {
   /// flat discs in 2D, shaded spheres in 3D.
   void draw_particles(const Matrix<Dim>& x, double radius, Colour colour) {
     if constexpr (Dim == 2) {
-      begin_batch();
-      for (Index i = 0; i < x.rows(); ++i) add_disc(x(i, 0), x(i, 1), radius, colour);
-      flush_batch(GL_TRIANGLES);
-      if (smooth()) {
-        begin_batch();
-        for (Index i = 0; i < x.rows(); ++i) add_rim(x(i, 0), x(i, 1), radius, colour);
-        flush_lines(1.0);
-      }
+      draw_discs(x.rows(), radius, [&](Index i) { return Disc{x(i, 0), x(i, 1), radius, colour}; });
     } else {
       begin_spheres();
       for (Index i = 0; i < x.rows(); ++i) draw_sphere(x.row(i), radius, colour);
@@ -209,14 +191,7 @@ class Renderer {
                                   std::to_string(x.rows()) + " particles");
     }
     if constexpr (Dim == 2) {
-      begin_batch();
-      for (Index i = 0; i < x.rows(); ++i) add_disc(x(i, 0), x(i, 1), radius, colours[i]);
-      flush_batch(GL_TRIANGLES);
-      if (smooth()) {
-        begin_batch();
-        for (Index i = 0; i < x.rows(); ++i) add_rim(x(i, 0), x(i, 1), radius, colours[i]);
-        flush_lines(1.0);
-      }
+      draw_discs(x.rows(), radius, [&](Index i) { return Disc{x(i, 0), x(i, 1), radius, colours[i]}; });
     } else {
       begin_spheres();
       for (Index i = 0; i < x.rows(); ++i) draw_sphere(x.row(i), radius, colours[i]);
@@ -289,6 +264,7 @@ class Renderer {
   void begin_batch() {
     positions_.clear();
     vertex_colours_.clear();
+    tex_coords_.clear();
   }
 
   void add_vertex(const Vector<Dim>& point, Colour colour) {
@@ -305,7 +281,7 @@ class Renderer {
 
   /// A disc as a fan of triangles around its centre, written out as separate triangles so that
   /// all discs of a call go in one glDrawArrays.
-  void add_disc(double cx, double cy, double radius, Colour colour) {
+  void add_disc_fan(double cx, double cy, double radius, Colour colour) {
     for (std::size_t k = 0; k + 1 < unit_circle_.size(); ++k) {
       add_point(cx, cy, colour);
       add_point(cx + radius * unit_circle_[k][0], cy + radius * unit_circle_[k][1], colour);
@@ -316,7 +292,110 @@ class Renderer {
   /// Edge smoothing applies in 2D when enabled (3D relies on supersampling).
   bool smooth() const { return Dim == 2 && settings_.smooth_edges; }
 
-  /// The rim of a disc as line segments, drawn smooth over the disc's hard polygon edge.
+  /// A smooth disc: one quad textured with disc_texture_, whose alpha is the disc's coverage.
+  /// The texture's disc has radius disc_texels - 1 of its half-width disc_texels, so the quad
+  /// is disc_texels / (disc_texels - 1) times the radius.
+  void add_disc_quad(double cx, double cy, double radius, Colour colour) {
+    const double h = radius * disc_texels / (disc_texels - 1.0);
+    const double corners[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+    for (const auto& c : corners) {
+      add_point(cx + h * c[0], cy + h * c[1], colour);
+      tex_coords_.push_back(static_cast<GLfloat>(0.5 * (c[0] + 1.0)));
+      tex_coords_.push_back(static_cast<GLfloat>(0.5 * (c[1] + 1.0)));
+    }
+  }
+
+  /// The disc texture: white, alpha = coverage of a disc of radius R = disc_texels - 1 centred in
+  /// a 2 disc_texels square, clamp(R + 1/2 - d, 0, 1) at a texel centre d texels from the centre:
+  /// a one-texel ramp, 1 inside. Mipmap levels are 2x2 box averages, so small discs keep a soft
+  /// edge instead of flickering.
+  void build_disc_texture() {
+    context_.make_current();
+    glGenTextures(1, &disc_texture_);
+    glBindTexture(GL_TEXTURE_2D, disc_texture_);
+    int size = 2 * disc_texels;
+    std::vector<std::uint8_t> level(static_cast<std::size_t>(size) * size * 4);
+    const double radius = disc_texels - 1.0;
+    for (int row = 0; row < size; ++row) {
+      for (int column = 0; column < size; ++column) {
+        const double d = std::hypot(column + 0.5 - disc_texels, row + 0.5 - disc_texels);
+        const double alpha = std::clamp(radius + 0.5 - d, 0.0, 1.0);
+        std::uint8_t* texel = &level[(static_cast<std::size_t>(row) * size + column) * 4];
+        texel[0] = texel[1] = texel[2] = 255;
+        texel[3] = static_cast<std::uint8_t>(std::lround(255.0 * alpha));
+      }
+    }
+    for (int lod = 0;; ++lod) {
+      glTexImage2D(GL_TEXTURE_2D, lod, GL_RGBA, size, size, 0, GL_RGBA, GL_UNSIGNED_BYTE, level.data());
+      if (size == 1) break;
+      const int half = size / 2;
+      std::vector<std::uint8_t> next(static_cast<std::size_t>(half) * half * 4);
+      for (int row = 0; row < half; ++row) {
+        for (int column = 0; column < half; ++column) {
+          for (int c = 0; c < 4; ++c) {
+            auto at = [&](int r, int k) { return level[(static_cast<std::size_t>(r) * size + k) * 4 + c]; };
+            const int sum = at(2 * row, 2 * column) + at(2 * row, 2 * column + 1) + at(2 * row + 1, 2 * column) +
+                            at(2 * row + 1, 2 * column + 1);
+            next[(static_cast<std::size_t>(row) * half + column) * 4 + c] = static_cast<std::uint8_t>((sum + 2) / 4);
+          }
+        }
+      }
+      level.swap(next);
+      size = half;
+    }
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  }
+
+  /// One disc of a draw call.
+  struct Disc {
+    double x, y, radius;  ///< centre and radius [length]
+    Colour colour;
+  };
+
+  /// Draws n discs, disc(i) giving each. With smooth(), discs of up to large_disc_pixels radius
+  /// (particles) are blended quads textured with their coverage; larger ones (the rigid circles)
+  /// are opaque fans of triangles with a smooth rim of lines, since blending their whole area
+  /// would cost more than the rim. Without smooth(), fans only (hard edges).
+  template <class DiscAt>
+  void draw_discs(Index n, double max_radius, DiscAt&& disc) {
+    const bool quads = smooth() && max_radius * pixels_per_length_ <= large_disc_pixels;
+    begin_batch();
+    for (Index i = 0; i < n; ++i) {
+      const Disc d = disc(i);
+      if (quads) {
+        add_disc_quad(d.x, d.y, d.radius, d.colour);
+      } else {
+        add_disc_fan(d.x, d.y, d.radius, d.colour);
+      }
+    }
+    if (!quads) {
+      flush_batch(GL_TRIANGLES);
+      if (!smooth()) return;
+      begin_batch();
+      for (Index i = 0; i < n; ++i) {
+        const Disc d = disc(i);
+        add_rim(d.x, d.y, d.radius, d.colour);
+      }
+      flush_lines(1.0);
+      return;
+    }
+    glEnable(GL_TEXTURE_2D);
+    glBindTexture(GL_TEXTURE_2D, disc_texture_);
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+    glTexCoordPointer(2, GL_FLOAT, 0, tex_coords_.data());
+    flush_batch(GL_QUADS);
+    glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+    glDisable(GL_BLEND);
+    glDisable(GL_TEXTURE_2D);
+  }
+
+  /// The rim of a disc as line segments, drawn smooth over the fan's hard polygon edge.
   void add_rim(double cx, double cy, double radius, Colour colour) {
     for (std::size_t k = 0; k + 1 < unit_circle_.size(); ++k) {
       add_point(cx + radius * unit_circle_[k][0], cy + radius * unit_circle_[k][1], colour);
@@ -431,6 +510,11 @@ class Renderer {
   std::vector<GLuint> sphere_indices_;               ///< sphere triangles (3D)
   std::vector<GLfloat> positions_;                   ///< batch vertex positions, xyz [length]
   std::vector<std::uint8_t> vertex_colours_;         ///< batch vertex colours, RGB8
+  std::vector<GLfloat> tex_coords_;                  ///< batch texture coordinates (smooth discs)
+  GLuint disc_texture_ = 0;                          ///< coverage texture of smooth discs (2D)
+  static constexpr int disc_texels = 64;             ///< half-width of the disc texture [texels]
+  static constexpr double large_disc_pixels = 24.0;  ///< smooth discs above this radius are fans + rims [pixels]
+  double pixels_per_length_ = 1.0;                   ///< 2D: drawing-buffer pixels per length this frame
   std::vector<std::uint16_t> row_sums_;              ///< downsampling: vertical sums of one row
   std::chrono::steady_clock::time_point frame_start_;
   double last_frame_milliseconds_ = 0.0;
