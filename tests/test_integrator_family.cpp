@@ -9,6 +9,8 @@
 #include <springs/simulation.hpp>
 #include <springs/stability.hpp>
 
+#include "support/oscillator.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -18,69 +20,18 @@
 using namespace springs;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
+using springs::testing::energy_series;
+using springs::testing::global_error;
+using springs::testing::Oscillator;
 
 namespace {
 
 constexpr double pi = 3.14159265358979323846;
 
-/// One spring (ks, kd, rest length L) from a fixed particle at the origin to a free particle of
-/// mass m released at rest at x = L + A. Along the axis the force is exactly linear:
-///   u'' + 2 gamma u' + omega^2 u = 0,  u = x - L,  omega^2 = ks/m,  2 gamma = kd/m,
-///   u(t) = A e^{-gamma t} (cos(w t) + (gamma/w) sin(w t)),  w = sqrt(omega^2 - gamma^2).
-struct Oscillator {
-  double ks = 4.0, kd = 0.0, m = 1.0, L = 1.0, A = 0.3;
-  double omega() const { return std::sqrt(ks / m); }
-  double damping_rate() const { return kd / m; }
-  double energy() const { return 0.5 * ks * A * A; }
-  double x(double t) const {
-    const double g = 0.5 * kd / m, w = std::sqrt(omega() * omega() - g * g);
-    return L + A * std::exp(-g * t) * (std::cos(w * t) + g / w * std::sin(w * t));
-  }
-  Model<2, ForceSet<SpringForce>> model() const {
-    Model<2, ForceSet<SpringForce>> s;
-    s.system.resize(2, m);
-    s.system.set_fixed(0);
-    s.system.x(1, 0) = L + A;
-    s.forces.get<SpringForce>().springs = SpringList::build(2, {Spring{0, 1, L, ks, kd}});
-    return s;
-  }
-};
-
-/// |x_1(T) - exact| after integrating the oscillator to T = 10 with dt.
-template <class I>
-double global_error(const Oscillator& osc, double dt) {
-  const double T = 10.0;
-  auto model = osc.model();
-  I integrator;
-  RunSettings rs;
-  rs.dt = dt;
-  rs.steps = std::lround(T / dt);
-  rs.sample_every = rs.steps;
-  run(model, integrator, rs, [](long, double) { return true; });
-  return std::abs(model.system.x(1, 0) - osc.x(T));
-}
-
 /// Error ratio e(dt)/e(dt/2), which tends to 2^order.
 template <class I>
 double error_ratio(const Oscillator& osc, double dt) {
   return global_error<I>(osc, dt) / global_error<I>(osc, 0.5 * dt);
-}
-
-/// Total energy with the synchronised velocity, every `every` steps.
-template <class I>
-std::vector<double> energy_series(const Oscillator& osc, double dt, long steps, long every) {
-  auto model = osc.model();
-  I integrator;
-  std::vector<double> e;
-  RunSettings rs;
-  rs.dt = dt;
-  rs.steps = steps;
-  rs.sample_every = every;
-  run_synchronized(model, integrator, rs, [&](long, double, const Matrix2& v) {
-    e.push_back(model.energies(v).total());
-    return true;
-  });
-  return e;
 }
 
 /// Least-squares change of a series over its length, relative to `scale`.

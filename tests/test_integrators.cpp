@@ -6,6 +6,8 @@
 #include <springs/model.hpp>
 #include <springs/simulation.hpp>
 
+#include "support/oscillator.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -14,6 +16,9 @@
 using namespace springs;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
+using springs::testing::energy_series;
+using springs::testing::global_error;
+using springs::testing::Oscillator;
 
 namespace {
 
@@ -21,54 +26,6 @@ template <int Dim>
 using SpringModel = Model<Dim, ForceSet<SpringForce>>;
 
 constexpr double pi = 3.14159265358979323846;
-
-/// One spring (ks, rest length L) from a fixed particle at the origin to a free particle of mass
-/// m released at rest at x = L + A: x(t) = L + A cos(omega t), omega = sqrt(ks/m), energy
-/// ks A^2 / 2. The motion stays on the x-axis, where the spring force is exactly linear.
-struct Oscillator {
-  double ks = 4.0, m = 1.0, L = 1.0, A = 0.3;
-  double omega() const { return std::sqrt(ks / m); }
-  double energy() const { return 0.5 * ks * A * A; }
-  double x(double t) const { return L + A * std::cos(omega() * t); }
-
-  template <int Dim>
-  SpringModel<Dim> model() const {
-    SpringModel<Dim> s;
-    s.system.resize(2, m);
-    s.system.set_fixed(0);
-    s.system.x(1, 0) = L + A;
-    s.forces.template get<SpringForce>().springs = SpringList::build(2, {Spring{0, 1, L, ks, 0.0}});
-    return s;
-  }
-};
-
-/// Runs `steps` steps and returns the total energy at every `every`-th step (synchronised velocity).
-template <class I, class M>
-std::vector<double> energies(M& model, I integrator, double dt, long steps, long every) {
-  std::vector<double> e;
-  RunSettings rs;
-  rs.dt = dt;
-  rs.steps = steps;
-  rs.sample_every = every;
-  run_synchronized(model, integrator, rs, [&](long, double, const auto& v) {
-    e.push_back(model.energies(v).total());
-    return true;
-  });
-  return e;
-}
-
-/// |x_1(T) - exact| after integrating the oscillator to time T with dt.
-template <class I>
-double global_error(const Oscillator& osc, double dt, double T) {
-  auto model = osc.model<2>();
-  I integrator;
-  RunSettings rs;
-  rs.dt = dt;
-  rs.steps = std::lround(T / dt);
-  rs.sample_every = rs.steps;
-  run(model, integrator, rs, [](long, double) { return true; });
-  return std::abs(model.system.x(1, 0) - osc.x(T));
-}
 
 }  // namespace
 
@@ -79,7 +36,7 @@ TEMPLATE_TEST_CASE_SIG("Leap-frog keeps the oscillator's energy bounded with no 
   const long per_period = std::lround(2 * pi / osc.omega() / dt);
   const long periods = 10000;
   auto model = osc.model<Dim>();
-  const auto e = energies(model, LeapFrog{}, dt, per_period * periods, 7);
+  const auto e = energy_series(model, LeapFrog{}, dt, per_period * periods, 7);
   // Leap-frog conserves a modified energy; the energy measured with the synchronised velocity
   // v_n = (v_{n-1/2} + v_{n+1/2})/2 differs from it by a bounded oscillation of relative size
   // (omega dt)^2 / 4 = 2.5e-3. Bound it by (omega dt)^2 / 2.
@@ -110,7 +67,7 @@ TEST_CASE("Explicit Euler's oscillator energy grows by exactly (1 + omega^2 dt^2
   const double dt = 0.01;
   const long steps = 5000;
   auto model = osc.model<2>();
-  const auto e = energies(model, ExplicitEuler{}, dt, steps, steps);
+  const auto e = energy_series(model, ExplicitEuler{}, dt, steps, steps);
   REQUIRE(e.size() == 2);
   // Euler's update matrix [[1, dt], [-omega^2 dt, 1]] multiplies the energy
   // (v^2 + omega^2 x^2)/2 by 1 + omega^2 dt^2 each step; here (1.0004)^5000 = 7.39.
