@@ -8,6 +8,8 @@
 
 #include <cassert>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -111,16 +113,29 @@ class ParticleSystem {
   AngularMomentum<Dim> angular_momentum() const { return angular_momentum(v); }
 
   /// Index of the first particle whose position or velocity is not finite, or -1.
-  /// Tests each value with std::isfinite, which raises no floating-point exception (Eigen's
-  /// allFinite() computes x - x, an invalid operation for an infinite x).
+  /// Looks at the exponent bits (all ones for NaN and infinity) with integer operations: no
+  /// floating-point exception (Eigen's allFinite() computes x - x, an invalid operation for an
+  /// infinite x), and a loop the compiler vectorises, since run() checks every step.
   Index first_non_finite() const {
-    const double* px = x.data();
-    const double* pv = v.data();
-    const Index n = x.size();
-    for (Index k = 0; k < n; ++k) {
-      if (!std::isfinite(px[k]) || !std::isfinite(pv[k])) return k / Dim;
+    if (!has_non_finite(x.data(), x.size()) && !has_non_finite(v.data(), v.size())) return -1;
+    for (Index i = 0; i < size(); ++i) {
+      for (int d = 0; d < Dim; ++d) {
+        if (!std::isfinite(x(i, d)) || !std::isfinite(v(i, d))) return i;
+      }
     }
     return -1;
+  }
+
+ private:
+  static bool has_non_finite(const double* p, Index n) {
+    constexpr std::uint64_t exponent = 0x7ff0000000000000ULL;
+    std::uint64_t bad = 0;
+    for (Index k = 0; k < n; ++k) {
+      std::uint64_t bits;
+      std::memcpy(&bits, p + k, sizeof bits);
+      bad |= static_cast<std::uint64_t>((bits & exponent) == exponent);
+    }
+    return bad != 0;
   }
 };
 
