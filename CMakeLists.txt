@@ -14,6 +14,7 @@ option(SPRINGS_BUILD_BENCHMARKS "Build the benchmark programs" ${SPRINGS_TOP_LEV
 set(SPRINGS_RENDER "AUTO" CACHE STRING "Offscreen rendering through OSMesa + libpng: AUTO, ON or OFF")
 set_property(CACHE SPRINGS_RENDER PROPERTY STRINGS AUTO ON OFF)
 option(SPRINGS_INSTALL "Generate the install target" ${SPRINGS_TOP_LEVEL})
+option(SPRINGS_CHECK_HEADERS "With the tests, compile every public header on its own" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
