@@ -12,6 +12,10 @@
 #include <new>
 #include <vector>
 
+// AddressSanitizer owns the allocator and its own operator new: replacing it there mixes the two
+// (ASan reports operator new against free). The count is taken in the other builds.
+#if !defined(__SANITIZE_ADDRESS__)
+
 namespace {
 std::atomic<long> allocations{0};
 std::atomic<bool> counting{false};
@@ -97,3 +101,5 @@ TEST_CASE("The run loop with a sampling observer does not allocate per step", "[
   CHECK(during == 0);
   CHECK(energy != 0.0);
 }
+
+#endif  // !__SANITIZE_ADDRESS__

@@ -319,7 +319,7 @@ TEST_CASE("two renderers alternate frames, and a moved context keeps its buffer"
   CHECK(moved.end_frame().pixel(63, 63) == Colour({0, 0, 0}));
 }
 
-TEST_CASE("smoothed 2D edges blend into the background; without smoothing the edge is hard", "[render][antialias]") {
+TEST_CASE("smoothed 2D edges blend into the background, and without smoothing the edge is hard", "[render][antialias]") {
   // One disc of radius 0.5 at the origin, camera 2 lengths high on 100 pixels: the rim crosses
   // row 50 near column 25. Count pixels of that row that are neither background nor disc colour.
   auto mixed_pixels = [](bool smooth) {
