@@ -189,7 +189,7 @@ TEST_CASE("The circle look-up finds the same contacts as a brute-force search", 
   }
 }
 
-TEST_CASE("Same seed gives the same surface and run; different seeds different surfaces", "[circle_surface][sliding]") {
+TEST_CASE("Same seed gives the same surface and run, and different seeds different surfaces", "[circle_surface][sliding]") {
   CircleSurfaceDefinition a, b;
   a.seed = 1;
   b.seed = 2;
