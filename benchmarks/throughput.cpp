@@ -9,6 +9,8 @@
 //                 the table reports the best and the median repetition.
 // Prints a table and writes one CSV row per (lattice, threads, kernel) to RESULTS.csv.
 
+#include "perturbed_lattice.hpp"
+
 #include <springs/forces/force_set.hpp>
 #include <springs/forces/gravity.hpp>
 #include <springs/forces/spring_force.hpp>
@@ -31,7 +33,7 @@ using namespace springs;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-using LatticeModel = Model<2, ForceSet<SpringForce, Gravity>>;
+using benchmarks::LatticeModel;
 
 constexpr int repetitions = 7;
 
@@ -65,24 +67,10 @@ Timing time_calls(Fn&& fn, double seconds) {
   return {ns.front(), ns[ns.size() / 2]};
 }
 
-/// The ex3 lattice shape scaled up: cols x rows particles, ks = 100, kd = 0.1, m = 1, g = 1,
-/// positions moved by up to 0.05 L so that every spring is stretched or compressed.
+/// The ex3 lattice shape scaled up: cols x rows particles, kd = 0.1, g = 1, on `threads` threads.
 LatticeModel make_model(long cols, long rows, int threads) {
-  scenes::LatticeDefinition<2> d;
-  d.counts = {cols, rows};
-  d.ks = 100.0;
-  d.kd = 0.1;
-  const auto lattice = scenes::make_lattice(d);
-  LatticeModel m;
-  m.system.resize(lattice.positions.rows(), 1.0);
-  std::mt19937_64 gen(1);
-  std::uniform_real_distribution<double> u(-0.05, 0.05);
-  m.system.x = lattice.positions;
-  for (Index i = 0; i < m.system.x.size(); ++i) m.system.x.data()[i] += u(gen);
-  auto& springs = m.forces.get<SpringForce>();
-  springs.springs = SpringList::build(m.system.size(), lattice.springs);
-  springs.threads = threads;
-  m.forces.get<Gravity>().g = 1.0;
+  LatticeModel m = benchmarks::perturbed_lattice(cols, rows, 0.1, 1.0);
+  m.forces.get<SpringForce>().threads = threads;
   return m;
 }
 

@@ -16,6 +16,8 @@
 //
 // Usage: work_precision [RESULTS.csv] [--quick]   (--quick: a few dt per method, short drift)
 
+#include "perturbed_lattice.hpp"
+
 #include <springs/analysis/rotating_spring.hpp>
 #include <springs/forces/force_set.hpp>
 #include <springs/forces/gravity.hpp>
@@ -45,7 +47,7 @@ namespace odeint = boost::numeric::odeint;
 namespace {
 
 using State = std::vector<double>;
-using LatticeModel = Model<2, ForceSet<SpringForce, Gravity>>;
+using benchmarks::LatticeModel;
 using SpringModel2 = Model<2, ForceSet<SpringForce>>;
 
 /// A problem: its initial model, end time, and the error of a final model against the reference.
@@ -324,21 +326,10 @@ Problem<scenes::TwoBodyModel> rotating() {
   return p;
 }
 
+/// The ex3 object (8 x 4, perturbed) sliding at vx = 5, without collisions.
 LatticeModel lattice_model(double kd, double g) {
-  scenes::LatticeDefinition<2> d;
-  d.counts = {8, 4};
-  d.ks = 100.0;
-  d.kd = kd;
-  const auto lattice = scenes::make_lattice(d);
-  LatticeModel m;
-  m.system.resize(lattice.positions.rows(), 1.0);
-  std::mt19937_64 gen(1);
-  std::uniform_real_distribution<double> u(-0.05, 0.05);
-  m.system.x = lattice.positions;
-  for (Index i = 0; i < m.system.x.size(); ++i) m.system.x.data()[i] += u(gen);
+  LatticeModel m = benchmarks::perturbed_lattice(8, 4, kd, g);
   m.system.v.col(0).setConstant(5.0);
-  m.forces.get<SpringForce>().springs = SpringList::build(m.system.size(), lattice.springs);
-  m.forces.get<Gravity>().g = g;
   return m;
 }
 
