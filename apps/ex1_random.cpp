@@ -4,12 +4,12 @@
 
 #include "common/app.hpp"
 #include "common/frames.hpp"
-#include "common/time_step.hpp"
 
 #include <springs/integrators/integrator.hpp>
 #include <springs/io/csv_writer.hpp>
 #include <springs/scenes/three_particles.hpp>
 #include <springs/simulation.hpp>
+#include <springs/time_step.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -80,12 +80,18 @@ int main(int argc, char** argv) {
     // No springs: the only rate is the drag's, c = drag/m (an overdamped mode with omega = 0).
     StabilityEstimate est;
     est.damping_rate = d.scene.drag / d.scene.mass;
-    const auto step = app::resolve_time_step(d.dt, kind, est, d.force, 0.1);
-    std::cout << app::time_step_report(step) << "\n";
+    TimeStepRequest request;  // --dt (or auto), no substeps, --force
+    request.dt = d.dt.value;
+    request.automatic = d.dt.automatic;
+    request.force = d.force;
+    request.fallback = 0.1;
+    const auto step = plan_time_step(kind, est, request);
+    d.dt.value = step.dt;  // summary.json: the dt used
+    std::cout << time_step_report(step) << "\n";
 
     const auto out = app::make_output_dir(d.out);
     Json summary = app::summary_head("ex1_random", p);
-    summary["stability"] = app::time_step_json(step);
+    summary["stability"] = time_step_json(step);
     CsvWriter csv((out / "ex1_positions.csv").string(),
                   {"t [time]", "x1 [length]", "y1 [length]", "x2 [length]", "y2 [length]", "x3 [length]",
                    "y3 [length]", "E_k [energy]"});

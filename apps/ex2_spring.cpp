@@ -5,7 +5,6 @@
 
 #include "common/app.hpp"
 #include "common/frames.hpp"
-#include "common/time_step.hpp"
 
 #include <springs/analysis/oscillation.hpp>
 #include <springs/analysis/rotating_spring.hpp>
@@ -15,6 +14,7 @@
 #include <springs/scenes/two_body.hpp>
 #include <springs/simulation.hpp>
 #include <springs/stability.hpp>
+#include <springs/time_step.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -452,12 +452,18 @@ int main(int argc, char** argv) {
         est = e;
       }
     }
-    const auto step = app::resolve_time_step(d.dt, kind, est, d.force, 1e-3);
-    std::cout << app::time_step_report(step) << "\n";
+    TimeStepRequest request;  // --dt (or auto), no substeps, --force
+    request.dt = d.dt.value;
+    request.automatic = d.dt.automatic;
+    request.force = d.force;
+    request.fallback = 1e-3;
+    const auto step = plan_time_step(kind, est, request);
+    d.dt.value = step.dt;  // summary.json: the dt used
+    std::cout << time_step_report(step) << "\n";
 
     const auto out = app::make_output_dir(d.out);
     Json summary = app::summary_head("ex2_spring", p);
-    summary["stability"] = app::time_step_json(step);
+    summary["stability"] = time_step_json(step);
     summary["note"] = "ex2 draws no random numbers; the seed is recorded for uniformity";
     Json& results = summary["results"];
     try {

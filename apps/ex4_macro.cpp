@@ -8,6 +8,7 @@
 #include "common/app.hpp"
 #include "common/sliding.hpp"
 
+#include <springs/experiments/slide.hpp>
 #include <springs/io/csv_writer.hpp>
 #include <springs/scenes/sliding_object.hpp>
 
@@ -31,7 +32,7 @@ struct PartDefault {
 };
 
 std::vector<PartDefault> part_defaults(const std::string& part, scenes::SlidingObjectDefinition& d,
-                                       app::SlideSettings& s) {
+                                       app::SlideOptionText& s) {
   if (part == "a") return {{"kd", &d.kd, 5.0}, {"dt", &s.dt.value, 0.01}, {"v0", &d.v0, 5.0}};
   if (part == "b") {
     return {{"mass", &d.mass, 1.0}, {"g", &d.g, 10.0}, {"ks", &d.ks, 1000.0}, {"kd", &d.kd, 50.0},
@@ -42,7 +43,7 @@ std::vector<PartDefault> part_defaults(const std::string& part, scenes::SlidingO
           {"circles", nullptr, 60.0, &d.surface.count}};
 }
 
-Json settings_json(const scenes::SlidingObjectDefinition& d, const app::SlideSettings& s) {
+Json settings_json(const scenes::SlidingObjectDefinition& d, const experiments::SlideSettings& s) {
   Json j = Json::object();
   j["rows"] = d.rows;
   j["cols"] = d.cols;
@@ -58,7 +59,9 @@ Json settings_json(const scenes::SlidingObjectDefinition& d, const app::SlideSet
   j["vy0"] = d.vy0;
   j["spin"] = d.spin;
   j["drop_height"] = d.drop_height;
-  j["dt"] = s.dt.value;
+  j["direction"] = d.direction;
+  j["layout"] = floor_layout_name(d.surface.layout);
+  j["dt"] = s.step.dt;
   j["t_end"] = s.t_end;
   return j;
 }
@@ -68,7 +71,8 @@ Json settings_json(const scenes::SlidingObjectDefinition& d, const app::SlideSet
 int main(int argc, char** argv) {
   return app::run_main("ex4_macro", [&]() -> int {
     scenes::SlidingObjectDefinition base;
-    app::SlideSettings base_settings;
+    experiments::SlideSettings base_settings;
+    app::SlideOptionText base_text;
     std::string part = "all";
     std::string out_dir = "out/ex4_macro";
     app::Parameters p("ex4_macro",
@@ -78,7 +82,7 @@ int main(int argc, char** argv) {
                       "above the surface with spin 2/time. These part values replace the defaults shown below unless the "
                       "option is given. Writes <part>.csv and summary.json to --out.");
     p.add("part", part, "which part to run", {"a", "b", "c", "all"});
-    app::add_slide_options(p, base, base_settings);
+    app::add_slide_options(p, base, base_settings, base_text);
     p.add_text("out", out_dir, "output folder");
     app::FrameOptions frames;
     frames.speed = 0.5;
@@ -88,13 +92,15 @@ int main(int argc, char** argv) {
 
     const std::vector<std::string> parts = part == "all" ? std::vector<std::string>{"a", "b", "c"}
                                                          : std::vector<std::string>{part};
-    // Every part's definition is made and checked (range, stability) before any output.
+    // Every part's definition is made and checked (range, floor, stability) before any output.
     std::vector<scenes::SlidingObjectDefinition> defs;
-    std::vector<app::SlideSettings> settings;
+    std::vector<experiments::SlideSettings> settings;
+    std::vector<TimeStepPlan> plans;
     for (const auto& name : parts) {
       scenes::SlidingObjectDefinition d = base;
-      app::SlideSettings s = base_settings;
-      for (const auto& pd : part_defaults(name, d, s)) {
+      experiments::SlideSettings s = base_settings;
+      app::SlideOptionText text = base_text;
+      for (const auto& pd : part_defaults(name, d, text)) {
         if (!p.is_default(pd.name)) continue;
         if (pd.count) {
           *pd.count = static_cast<long>(pd.value);
@@ -102,11 +108,12 @@ int main(int argc, char** argv) {
           *pd.target = pd.value;
         }
       }
-      app::resolve_slide_time_step(scenes::make_sliding_object(d), s);
+      app::apply_slide_options(text, d, s);
+      plans.push_back(app::plan_slide<2, CircleSurface>(d, s, text));
+      if (parts.size() == 1) base_text.dt = text.dt;  // summary.json: the dt used
       defs.push_back(d);
       settings.push_back(s);
     }
-    if (parts.size() == 1) base_settings.dt = settings.front().dt;  // summary.json: the dt used
 
     const auto out = app::make_output_dir(out_dir);
     Json summary = app::summary_head("ex4_macro", p);
@@ -114,15 +121,16 @@ int main(int argc, char** argv) {
     bool interrupted = false;
     for (std::size_t k = 0; k < parts.size() && !interrupted; ++k) {
       const std::string csv_name = parts[k] + ".csv";
-      CsvWriter csv((out / csv_name).string(), app::slide_csv_columns());
+      CsvWriter csv((out / csv_name).string(), experiments::slide_csv_header<2>());
       std::cout << "(" << parts[k] << ")\n";
       std::unique_ptr<app::FrameRecorder> recorder;
       if (frames.enabled) {
         recorder = std::make_unique<app::FrameRecorder>(frames, out / ("frames_" + parts[k]), app::slide_camera(defs[k]));
       }
-      app::SlideOutcome o;
+      experiments::SlideOutcome<2> o;
       try {
-        o = app::run_slide(defs[k], settings[k], &csv, recorder.get());
+        o = experiments::run_slide<2, CircleSurface>(defs[k], settings[k], plans[k], &csv,
+                                                     app::SlideFrames2D{recorder.get(), 0.1 * defs[k].spacing});
       } catch (const SimulationError& e) {
         app::record_failure(summary, e);
         summary["failed_part"] = parts[k];

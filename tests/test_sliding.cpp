@@ -2,6 +2,7 @@
 #include <springs/analysis/friction.hpp>
 #include <springs/colliders/circle_surface.hpp>
 #include <springs/diagnostics.hpp>
+#include <springs/experiments/slide.hpp>
 #include <springs/integrators/leapfrog.hpp>
 #include <springs/random.hpp>
 #include <springs/scenes/lattice.hpp>
@@ -33,35 +34,13 @@ Index brute_force_deepest(const CircleSurface& s, double x, double y) {
   return found;
 }
 
-struct SlideRecord {
-  std::vector<double> t, vx;
-  double energy_initial = 0.0, kinetic_initial = 0.0, max_drift = 0.0;
-  double first_contact = -1.0;
-};
-
-/// Runs the sliding scene with leap-frog until it leaves the surface, stops, or t_end.
-SlideRecord slide(scenes::SlidingObjectModel& m, double dt, double t_end) {
-  SlideRecord r;
-  LeapFrog lf;
-  RunSettings rs;
-  rs.dt = dt;
-  rs.steps = static_cast<long>(std::llround(t_end / dt));
-  bool moving = false;
-  const auto& surface = m.colliders.get<CircleSurface>();
-  run_synchronized(m, lf, rs, [&](long step, double t, const Matrix2& v) {
-    const Vector2 vcm = m.system.centre_of_mass_velocity(v);
-    const Energies e = m.energies(v);
-    if (step == 0) {
-      r.energy_initial = e.total();
-      r.kinetic_initial = e.kinetic;
-    }
-    if (r.first_contact < 0.0 && surface.contacts > 0) r.first_contact = t;
-    r.max_drift = std::max(r.max_drift, std::abs(e.total() - r.energy_initial));
-    r.t.push_back(t);
-    r.vx.push_back(vcm[0]);
-    return scenes::slide_state(m, vcm, 0.05, moving) == scenes::SlideState::sliding;
-  });
-  return r;
+/// The experiment the apps run (leap-frog, dt fixed, no substeps), with exercise 3's settings.
+experiments::SlideOutcome<2> slide(const scenes::SlidingObjectDefinition& d, double dt, double t_end) {
+  experiments::SlideSettings s;
+  s.step.dt = dt;
+  s.step.substeps = 1;
+  s.t_end = t_end;
+  return experiments::run_slide<2, CircleSurface>(d, s, experiments::plan_slide_time_step<2, CircleSurface>(d, s));
 }
 
 }  // namespace
@@ -200,14 +179,14 @@ TEST_CASE("Same seed gives the same surface and run, and different seeds differe
   for (std::size_t k = 1; k < sa.centre_x.size(); ++k) CHECK(std::abs(sa.centre_x[k] - sa.centre_x[k - 1] - 1.0) < 0.6);
 
   scenes::SlidingObjectDefinition d;
-  auto m1 = scenes::make_sliding_object(d);
-  auto m2 = scenes::make_sliding_object(d);
-  const auto r1 = slide(m1, 0.002, 2.0);
-  const auto r2 = slide(m2, 0.002, 2.0);
-  CHECK(r1.vx == r2.vx);  // bit for bit: same numbers, same order of operations
+  const auto r1 = slide(d, 0.002, 2.0);
+  const auto r2 = slide(d, 0.002, 2.0);
+  // Bit for bit: same numbers, same order of operations.
+  CHECK(r1.final.total() == r2.final.total());
+  CHECK(r1.impulse == r2.impulse);
+  CHECK(r1.friction.mu == r2.friction.mu);
   d.surface.seed = 2;
-  auto m3 = scenes::make_sliding_object(d);
-  CHECK(slide(m3, 0.002, 2.0).vx != r1.vx);
+  CHECK(slide(d, 0.002, 2.0).impulse != r1.impulse);
 }
 
 TEST_CASE("Internal kinetic energy is zero for a translation and 1/2 I omega^2 for a rotation", "[diagnostics]") {
@@ -253,15 +232,15 @@ TEST_CASE("The straight-line fit recovers an exact line and its confidence inter
 
 TEST_CASE("Exercise 3 with kd = 0 keeps the total energy", "[sliding][energy]") {
   scenes::SlidingObjectDefinition d;  // the exercise's values, v0 = 5
-  auto m = scenes::make_sliding_object(d);
-  const auto r = slide(m, 0.002, 10.0);
-  REQUIRE(r.t.back() > 1.0);  // it slid for a while before leaving the 16 circles
+  const auto r = slide(d, 0.002, 10.0);
+  REQUIRE(r.run.time > 1.0);  // it slid for a while before leaving the 16 circles
+  REQUIRE(r.end == "left_surface");
   // Collisions are elastic and kd = 0, so only the integrator and the mirror moves change E_tot.
   // Leap-frog keeps a shadow energy within O((omega_max dt)^2) = (26.8 x 0.002)^2 = 2.9e-3 of
   // the vibrational energy, which stays below 15 % of the initial kinetic energy E_k0 here; each
   // mirror move changes the potential by about m g v_n dt. Together about 5e-4 E_k0, so the
   // bound 2e-3 E_k0 has a margin of 4 (measured: 1.4e-4 E_k0 here).
-  CHECK(r.max_drift < 2e-3 * r.kinetic_initial);
+  CHECK(r.max_energy_drift < 2e-3 * r.initial.kinetic);
 }
 
 TEST_CASE("A smooth surface (two huge circles) gives a friction coefficient close to 0", "[sliding][friction]") {
@@ -269,15 +248,13 @@ TEST_CASE("A smooth surface (two huge circles) gives a friction coefficient clos
   d.surface.count = 2;
   d.surface.radius = 1e4;
   d.surface.noise = 0.0;
-  auto m = scenes::make_sliding_object(d);
-  // Centre the object on the top of the first circle.
-  m.system.x.col(0).array() -= 3.5;
-  const auto r = slide(m, 0.002, 4.0);
-  const auto f = analysis::estimate_friction(r.t, r.vx, d.g, r.first_contact);
+  const auto r = slide(d, 0.002, 4.0);
+  const auto& f = r.friction;
   REQUIRE(f.fit.points > 1000);
   // On a circle of radius R the surface under the object, at distance x from the top, slopes by
-  // x/R; gravity along it changes vx_cm by g x/R. Over 4 time units at v = 5 the object moves
-  // x <= 24, so |a| <= 24/1e4 g and |mu| <= 2.4e-3; the rough surface gives mu ~ 0.15.
+  // x/R; gravity along it changes vx_cm by g x/R. The object starts with its centre 3.5 past the
+  // top and moves at most 5 x 4 = 20, so x <= 23.5, |a| <= 23.5/1e4 g and |mu| <= 2.4e-3; the
+  // rough surface gives mu ~ 0.15.
   CHECK(std::abs(f.mu) < 2.4e-3);
 }
 

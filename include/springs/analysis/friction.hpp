@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -129,14 +130,16 @@ struct FrictionFit {
   std::string verdict;       ///< "ok" or why mu is not to be trusted
 };
 
-/// Fits vx_cm(t) over the samples with t >= t_begin (the sliding phase: from the first contact to
-/// the end of the run) and judges the fit by `criteria`.
+/// Fits vx_cm(t) over the samples with t_begin <= t <= t_last (the decelerating phase: from the
+/// first contact to its end, split_sliding_phases) and judges the fit by `criteria`.
 inline FrictionFit estimate_friction(const std::vector<double>& t, const std::vector<double>& vx, double g,
-                                     double t_begin, const FrictionCriteria& criteria = {}) {
+                                     double t_begin, double t_last = std::numeric_limits<double>::infinity(),
+                                     const FrictionCriteria& criteria = {}) {
   FrictionFit r;
   r.g = g;
-  const std::size_t n = std::min(t.size(), vx.size());
-  const std::size_t first = static_cast<std::size_t>(std::lower_bound(t.begin(), t.begin() + n, t_begin) - t.begin());
+  const std::size_t size = std::min(t.size(), vx.size());
+  const std::size_t first = static_cast<std::size_t>(std::lower_bound(t.begin(), t.begin() + size, t_begin) - t.begin());
+  const std::size_t n = static_cast<std::size_t>(std::upper_bound(t.begin(), t.begin() + size, t_last) - t.begin());
   if (first < n) {
     r.fit = fit_line(t.data() + first, vx.data() + first, n - first);
     r.t_begin = t[first];
@@ -159,6 +162,90 @@ inline FrictionFit estimate_friction(const std::vector<double>& t, const std::ve
     r.verdict = "ok";
   }
   return r;
+}
+
+/// When a slow tail counts as a creeping phase after the deceleration.
+struct PhaseCriteria {
+  long min_points = 20;           ///< each phase has at least this many samples
+  double min_tail_share = 0.1;    ///< the creep lasts at least this share of the whole [1]
+  double max_slope_ratio = 0.5;   ///< the creep's |slope| is below this share of the deceleration's [1]
+};
+
+/// The sliding phase split into the deceleration that friction answers for and a slow creep after
+/// it (with kd = 0 the heat never leaves, and on a long floor the object can creep on at a
+/// fraction of its speed until t_end).
+struct SlidingPhases {
+  double t_begin = 0.0;          ///< first sample of the sliding phase [time]
+  double t_break = 0.0;          ///< last sample of the deceleration [time]; = t_end without creep
+  double t_end = 0.0;            ///< last sample [time]
+  bool creeping = false;         ///< a creeping phase was found
+  double deceleration_slope = 0.0;  ///< slope of the line over [t_begin, t_break] [velocity/time]
+  double creep_slope = 0.0;      ///< slope of the line over the creep [velocity/time]
+  double creep_mean_speed = 0.0; ///< mean of the velocity over the creep [velocity]
+  double creep_duration = 0.0;   ///< t_end - t_break [time]
+};
+
+/// Finds the end of the decelerating phase by a broken-stick fit: over t >= t_begin the samples
+/// are split at every index m into two straight lines (least squares each, O(1) per split from
+/// prefix sums, so O(n) in all) and the split with the smallest total squared residual wins. It
+/// is a creep when the second line is nearly flat, |b_2| < max_slope_ratio |b_1| with b_1 < 0,
+/// and lasts at least min_tail_share of the whole; otherwise the whole range is one deceleration
+/// (on a straight line the best split gives b_2 ~ b_1, far from the ratio).
+inline SlidingPhases split_sliding_phases(const std::vector<double>& t, const std::vector<double>& v, double t_begin,
+                                          const PhaseCriteria& c = {}) {
+  SlidingPhases p;
+  const std::size_t size = std::min(t.size(), v.size());
+  const std::size_t first = static_cast<std::size_t>(std::lower_bound(t.begin(), t.begin() + size, t_begin) - t.begin());
+  if (first >= size) return p;
+  p.t_begin = t[first];
+  p.t_end = p.t_break = t[size - 1];
+  const std::size_t n = size - first;
+  const std::size_t min_points = static_cast<std::size_t>(std::max(3L, c.min_points));
+  if (n < 2 * min_points) return p;
+  // Prefix sums of x = t - t_begin (small numbers, little cancellation), y, x^2, x y, y^2.
+  std::vector<double> sx(n + 1, 0.0), sy(n + 1, 0.0), sxx(n + 1, 0.0), sxy(n + 1, 0.0), syy(n + 1, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = t[first + i] - p.t_begin, y = v[first + i];
+    sx[i + 1] = sx[i] + x;
+    sy[i + 1] = sy[i] + y;
+    sxx[i + 1] = sxx[i] + x * x;
+    sxy[i + 1] = sxy[i] + x * y;
+    syy[i + 1] = syy[i] + y * y;
+  }
+  // Residual sum of squares and slope of the line over samples [a, b).
+  const auto line = [&](std::size_t a, std::size_t b, double& slope) {
+    const double m = static_cast<double>(b - a);
+    const double X = sx[b] - sx[a], Y = sy[b] - sy[a];
+    const double Sxx = (sxx[b] - sxx[a]) - X * X / m, Sxy = (sxy[b] - sxy[a]) - X * Y / m, Syy = (syy[b] - syy[a]) - Y * Y / m;
+    slope = Sxx > 0.0 ? Sxy / Sxx : 0.0;
+    return std::max(0.0, Syy - (Sxx > 0.0 ? Sxy * Sxy / Sxx : 0.0));
+  };
+  double best = std::numeric_limits<double>::infinity();
+  std::size_t split = 0;
+  for (std::size_t m = min_points; m + min_points <= n; ++m) {
+    double b1 = 0.0, b2 = 0.0;
+    const double ssr = line(0, m, b1) + line(m, n, b2);
+    if (ssr < best) {
+      best = ssr;
+      split = m;
+    }
+  }
+  double b1 = 0.0, b2 = 0.0;
+  line(0, split, b1);
+  line(split, n, b2);
+  const double tail = p.t_end - t[first + split];
+  if (b1 < 0.0 && std::abs(b2) < c.max_slope_ratio * std::abs(b1) && tail >= c.min_tail_share * (p.t_end - p.t_begin)) {
+    p.creeping = true;
+    p.t_break = t[first + split - 1];
+    p.deceleration_slope = b1;
+    p.creep_slope = b2;
+    p.creep_duration = tail;
+    p.creep_mean_speed = (sy[n] - sy[split]) / static_cast<double>(n - split);
+  } else {
+    p.t_break = p.t_end;
+    line(0, n, p.deceleration_slope);
+  }
+  return p;
 }
 
 }  // namespace springs::analysis

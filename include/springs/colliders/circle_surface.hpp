@@ -16,13 +16,23 @@
 
 namespace springs {
 
+/// The two readings of "approximately the same distance R, but with a small random variation
+/// (+0.1*R*randn)" (section 3.3):
+///   gaps:      each gap is jittered, c_{k+1} = c_k + R (pitch + noise N(0,1)): the positions
+///              accumulate the noise (a random walk about the regular grid);
+///   positions: each centre is jittered about its regular place, c_k = c_0 + k R pitch + R noise N(0,1).
+enum class FloorLayout { gaps, positions };
+
+inline const char* floor_layout_name(FloorLayout l) { return l == FloorLayout::gaps ? "gaps" : "positions"; }
+
 /// How to lay out the circles. Defaults are exercise 3's: 16 circles of radius R = L, centres
 /// about R apart with gaps R (1 + 0.1 N(0,1)), all at one height.
 struct CircleSurfaceDefinition {
   long count = 16;          ///< C, number of circles, >= 1
   double radius = 1.0;      ///< R [length]
   double pitch = 1.0;       ///< mean distance between neighbouring centres, in units of R [1]
-  double noise = 0.1;       ///< standard deviation of each gap, in units of R [1] (0: regular)
+  double noise = 0.1;       ///< standard deviation of each gap (or position), in units of R [1] (0: regular)
+  FloorLayout layout = FloorLayout::gaps;  ///< which quantity the noise jitters
   double height = 0.0;      ///< y of every centre [length]
   double first_x = 0.0;     ///< x of the first centre [length]
   std::uint64_t seed = 1;   ///< seed of the gaps (springs::Random: the same numbers on every platform)
@@ -147,27 +157,43 @@ struct CircleSurface {
   }
 };
 
-/// Lays out the circles: c_0 = first_x, c_{k+1} = c_k + R (pitch + noise N(0,1)); the centres
-/// are then sorted (a gap below zero, possible only at very large noise, reorders them).
-inline CircleSurface make_circle_surface(const CircleSurfaceDefinition& d) {
-  if (d.count < 1) throw std::invalid_argument("circle surface: need at least one circle, got " + std::to_string(d.count));
+/// One row of `count` jittered centres from `first` along one axis (FloorLayout), drawing one
+/// N(0,1) per centre from `random` (gaps uses draw k for the gap after centre k, so its last
+/// draw is unused and both layouts take the same numbers), sorted ascending (a gap below zero, possible only at very large
+/// noise, reorders them).
+inline std::vector<double> jittered_row(long count, double first, double radius, double pitch, double noise,
+                                        FloorLayout layout, Random& random) {
+  std::vector<double> c(static_cast<std::size_t>(count));
+  double x = first;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    if (layout == FloorLayout::gaps) {
+      c[k] = x;
+      x += radius * (pitch + noise * random.normal());
+    } else {
+      c[k] = first + radius * (pitch * static_cast<double>(k) + noise * random.normal());
+    }
+  }
+  std::sort(c.begin(), c.end());
+  return c;
+}
+
+/// Checks the layout numbers shared by every floor; throws std::invalid_argument.
+inline void check_floor_definition(const CircleSurfaceDefinition& d) {
+  if (d.count < 1) throw std::invalid_argument("floor: need at least one circle, got " + std::to_string(d.count));
   if (!(d.radius > 0.0) || !std::isfinite(d.radius)) {
-    throw std::invalid_argument("circle surface: radius must be > 0 and finite, got " + std::to_string(d.radius));
+    throw std::invalid_argument("floor: radius must be > 0 and finite, got " + std::to_string(d.radius));
   }
-  if (!(d.pitch >= 0.0) || !(d.noise >= 0.0)) {
-    throw std::invalid_argument("circle surface: pitch and noise must be >= 0");
-  }
+  if (!(d.pitch >= 0.0) || !(d.noise >= 0.0)) throw std::invalid_argument("floor: pitch and noise must be >= 0");
+}
+
+/// Lays out the circles (jittered_row): with gaps c_0 = first_x, c_{k+1} = c_k + R (pitch + noise N(0,1)).
+inline CircleSurface make_circle_surface(const CircleSurfaceDefinition& d) {
+  check_floor_definition(d);
   CircleSurface surface;
   surface.radius = d.radius;
   surface.centre_y = d.height;
-  surface.centre_x.resize(static_cast<std::size_t>(d.count));
   Random random(d.seed);
-  double x = d.first_x;
-  for (std::size_t k = 0; k < surface.centre_x.size(); ++k) {
-    surface.centre_x[k] = x;
-    x += d.radius * (d.pitch + d.noise * random.normal());
-  }
-  std::sort(surface.centre_x.begin(), surface.centre_x.end());
+  surface.centre_x = jittered_row(d.count, d.first_x, d.radius, d.pitch, d.noise, d.layout, random);
   return surface;
 }
 

@@ -1,0 +1,251 @@
+#pragma once
+/// \file slide.hpp
+/// The slide experiment of exercises 3 and 4 and bonus exercise 1, for any Dim and floor: the
+/// time step, the run with its CSV and observers, the end of the slide, the energy bookkeeping,
+/// the friction fit over the decelerating phase, the creep after it, and the impulse estimate.
+/// Apps and tests call the same run_slide.
+
+#include <springs/analysis/friction.hpp>
+#include <springs/diagnostics.hpp>
+#include <springs/integrators/integrator.hpp>
+#include <springs/io/csv_writer.hpp>
+#include <springs/scenes/sliding_object.hpp>
+#include <springs/simulation.hpp>
+#include <springs/time_step.hpp>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace springs::experiments {
+
+/// How a slide is run and judged. Defaults are exercise 3's.
+struct SlideSettings {
+  TimeStepRequest step = default_step();  ///< dt (the output sampling step), substeps, force
+  IntegratorKind integrator = IntegratorKind::leapfrog;
+  double t_end = 100.0;      ///< longest simulated time; most runs end earlier [time]
+  long sample_every = 10;    ///< CSV row every this many steps of dt
+  double stop_speed = 0.05;  ///< the object has stopped when |v_cm| falls below this [length/time]
+  double fit_skip = 0.0;     ///< time after the first contact left out of the friction fit [time]
+  analysis::PhaseCriteria phases;  ///< when a slow tail is a creep, left out of the fit
+
+  static TimeStepRequest default_step() {
+    TimeStepRequest r;
+    r.dt = 0.002;
+    r.substeps = 0;  // as few as keep dt/substeps stable
+    r.has_substeps = true;
+    r.fallback = 0.002;
+    return r;
+  }
+};
+
+/// The time step of the slide: the stability estimate of the object's springs (once), then
+/// plan_time_step. Throws std::invalid_argument for a refused step.
+template <int Dim, class Floor>
+TimeStepPlan plan_slide_time_step(const scenes::SlidingObjectDefinition& d, const SlideSettings& s) {
+  const auto model = scenes::make_sliding_object<Dim, Floor>(d);
+  return plan_time_step(s.integrator, scenes::sliding_object_stability(model), s.step);
+}
+
+/// One sample of the slide, at the instant of the positions.
+template <int Dim>
+struct SlideSample {
+  double t = 0.0;              ///< [time]
+  Energies energies;
+  double internal = 0.0;       ///< kinetic energy relative to the centre of mass [energy]
+  Vector<Dim> x_cm = Vector<Dim>::Zero();
+  Vector<Dim> v_cm = Vector<Dim>::Zero();
+  double v_slide = 0.0;        ///< v_cm . u, u the direction of travel [length/time]
+  double contacts = 0.0;       ///< reflections so far
+  double angle = 0.0;          ///< pitch of the bottom edge in the plane of u and e_y, unwrapped [rad]
+};
+
+/// One CSV column: its header (name and unit) next to the value it writes from a Row.
+template <class Row>
+struct CsvColumn {
+  const char* header;
+  double (*value)(const Row&);
+};
+
+template <class Row>
+std::vector<std::string> csv_header(const std::vector<CsvColumn<Row>>& columns) {
+  std::vector<std::string> h;
+  for (const auto& c : columns) h.push_back(c.header);
+  return h;
+}
+
+template <int Dim>
+using SlideColumn = CsvColumn<SlideSample<Dim>>;
+
+template <int Dim>
+const std::vector<SlideColumn<Dim>>& slide_columns() {
+  using S = SlideSample<Dim>;
+  static const std::vector<SlideColumn<Dim>> columns = [] {
+    std::vector<SlideColumn<Dim>> c = {
+        {"t [time]", [](const S& s) { return s.t; }},
+        {"E_k [energy]", [](const S& s) { return s.energies.kinetic; }},
+        {"E_p [energy]", [](const S& s) { return s.energies.potential; }},
+        {"E_spring [energy]", [](const S& s) { return s.energies.spring; }},
+        {"E_tot [energy]", [](const S& s) { return s.energies.total(); }},
+        {"E_internal [energy]", [](const S& s) { return s.internal; }},
+        {"x_cm [length]", [](const S& s) { return s.x_cm[0]; }},
+        {"y_cm [length]", [](const S& s) { return s.x_cm[1]; }},
+    };
+    if constexpr (Dim == 3) c.push_back({"z_cm [length]", [](const S& s) { return s.x_cm[2]; }});
+    c.push_back({"vx_cm [length/time]", [](const S& s) { return s.v_cm[0]; }});
+    c.push_back({"vy_cm [length/time]", [](const S& s) { return s.v_cm[1]; }});
+    if constexpr (Dim == 3) c.push_back({"vz_cm [length/time]", [](const S& s) { return s.v_cm[2]; }});
+    c.push_back({"v_slide [length/time]", [](const S& s) { return s.v_slide; }});
+    c.push_back({"contacts [1]", [](const S& s) { return s.contacts; }});
+    c.push_back({"angle [rad]", [](const S& s) { return s.angle; }});
+    return c;
+  }();
+  return columns;
+}
+
+template <int Dim>
+std::vector<std::string> slide_csv_header() {
+  return csv_header(slide_columns<Dim>());
+}
+
+/// One slide and what was measured.
+template <int Dim>
+struct SlideOutcome {
+  TimeStepPlan step;
+  RunResult run;
+  std::string end = "t_end";        ///< left_surface, stopped, t_end or interrupted
+  Vector<Dim> travel = Vector<Dim>::Zero();  ///< u, the unit direction of travel (sign of v0 times e)
+  double first_contact_time = -1.0; ///< time of the first reflection; -1 if none [time]
+  analysis::SlidingPhases phases;   ///< deceleration, and the creep after it
+  analysis::FrictionFit friction;   ///< v_slide(t) over the deceleration
+  long contacts = 0;                ///< reflections
+  Vector<Dim> impulse = Vector<Dim>::Zero();  ///< impulse the floor gave [mass length/time]
+  double mu_from_impulse = 0.0;     ///< -J.u / J_y: tangential over normal impulse [1]
+  Energies initial, final;
+  double internal_initial = 0.0, internal_final = 0.0;            ///< internal kinetic energy [energy]
+  double translational_initial = 0.0, translational_final = 0.0;  ///< 1/2 M V_cm^2 [energy]
+  double max_energy_drift = 0.0;    ///< max |E_tot(t) - E_tot(0)| over the samples [energy]
+  double angle_final = 0.0;         ///< pitch of the bottom edge since t = 0, unwrapped [rad]
+  double angle_max = 0.0;           ///< largest |pitch| reached [rad]; above pi/2 it tumbled
+  double wall_seconds = 0.0;        ///< run time of the simulation and its analysis [s]
+
+  bool tumbled() const { return angle_max > 0.5 * 3.14159265358979323846; }
+  /// Sliding kinetic energy lost: 1/2 M V_cm^2 at the start minus at the end [energy].
+  double translational_lost() const { return translational_initial - translational_final; }
+  /// Internal energy gained (kinetic relative to the centre of mass, plus spring) [energy].
+  double internal_gained() const { return (internal_final + final.spring) - (internal_initial + initial.spring); }
+  /// The rest of the total energy lost: what the damping dissipated (0 up to the integrator's error when kd = 0) [energy].
+  double dissipated() const { return initial.total() - final.total(); }
+};
+
+/// Does nothing at each step of dt (no frames).
+struct NoSlideObserver {
+  template <class M>
+  void operator()(double, const M&) const {}
+};
+
+/// Runs one slide with the planned step until the object leaves the floor, stops, or t_end;
+/// writes a CSV row (slide_columns) every sample_every steps of dt and at the end when `csv` is
+/// given; calls on_step(t, model) at every dt (frames). Samples v_slide at every dt for the
+/// phase split and the friction fit (buffers reserved up front, so the loop does not allocate).
+/// Throws SimulationError if the state stops being finite.
+template <int Dim, class Floor, class OnStep = NoSlideObserver>
+SlideOutcome<Dim> run_slide(const scenes::SlidingObjectDefinition& d, const SlideSettings& s, const TimeStepPlan& plan,
+                            io::CsvWriter* csv = nullptr, OnStep&& on_step = OnStep{}) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  SlideOutcome<Dim> out;
+  out.step = plan;
+  auto model = scenes::make_sliding_object<Dim, Floor>(d);
+  const auto& floor = model.colliders.template get<Floor>();
+  const long k = plan.substeps;
+  const long user_steps = std::max(1L, static_cast<long>(std::llround(s.t_end / plan.dt)));
+  RunSettings rs;
+  rs.dt = plan.dt_used;
+  rs.steps = user_steps * k;
+  rs.sample_every = k;
+  rs.stability_limit = plan.limit;
+  out.travel = scenes::slide_direction<Dim>(d.direction) * (d.v0 < 0.0 ? -1.0 : 1.0);
+  const Vector<Dim> u = out.travel;
+
+  std::vector<double> t_series, v_series;
+  const std::size_t capacity = static_cast<std::size_t>(std::min(user_steps + 1, 1L << 24));
+  t_series.reserve(capacity);
+  v_series.reserve(capacity);
+  const auto& columns = slide_columns<Dim>();
+  std::array<double, 16> row{};
+  // The object's pitch: the angle of its bottom edge (particle 0 to particle Nc-1, or to particle
+  // Nc in a single column) in the plane of u and e_y, unwrapped from sample to sample.
+  const Index edge_end = d.cols > 1 ? d.cols - 1 : (d.rows > 1 ? d.cols : 0);
+  auto edge_angle = [&] {
+    const Vector<Dim> e = model.system.x.row(edge_end) - model.system.x.row(0);
+    return edge_end > 0 ? std::atan2(e[1], e.dot(u)) : 0.0;
+  };
+  double previous_angle = edge_angle();
+  double angle = 0.0;
+  bool moving = false;
+  scenes::SlideState state = scenes::SlideState::sliding;
+  SlideSample<Dim> sample;
+  const auto observe = [&](long step, double t, const Matrix<Dim>& v) {
+    on_step(t, model);
+    const long n = step / k;
+    const Vector<Dim> vcm = model.system.centre_of_mass_velocity(v);
+    if (out.first_contact_time < 0.0 && floor.contacts > 0) out.first_contact_time = t;
+    if (t_series.size() < capacity) {
+      t_series.push_back(t);
+      v_series.push_back(vcm.dot(u));
+    }
+    const double a = edge_angle();
+    angle += std::remainder(a - previous_angle, 2.0 * 3.14159265358979323846);
+    previous_angle = a;
+    out.angle_final = angle;
+    out.angle_max = std::max(out.angle_max, std::abs(angle));
+    const Energies e = model.energies(v);
+    if (step == 0) {
+      out.initial = e;
+      out.internal_initial = internal_kinetic_energy(model.system, v);
+      out.translational_initial = translational_kinetic_energy(model.system, v);
+    }
+    out.max_energy_drift = std::max(out.max_energy_drift, std::abs(e.total() - out.initial.total()));
+    state = scenes::slide_state(model, vcm, s.stop_speed, moving);
+    const bool last = state != scenes::SlideState::sliding || step == rs.steps;
+    if (last) {
+      out.final = e;
+      out.internal_final = internal_kinetic_energy(model.system, v);
+      out.translational_final = translational_kinetic_energy(model.system, v);
+    }
+    if (csv && (n % s.sample_every == 0 || last)) {
+      sample.t = t;
+      sample.energies = e;
+      sample.internal = last ? out.internal_final : internal_kinetic_energy(model.system, v);
+      sample.x_cm = model.system.centre_of_mass();
+      sample.v_cm = vcm;
+      sample.v_slide = vcm.dot(u);
+      sample.contacts = static_cast<double>(floor.contacts);
+      sample.angle = angle;
+      for (std::size_t c = 0; c < columns.size(); ++c) row[c] = columns[c].value(sample);
+      csv->row(row.data(), columns.size());
+    }
+    return state == scenes::SlideState::sliding;
+  };
+  out.run = with_integrator(plan.integrator,
+                            [&](auto integrator) { return run_synchronized(model, integrator, rs, observe); });
+  if (out.run.status == RunStatus::interrupted) {
+    out.end = "interrupted";
+  } else if (state != scenes::SlideState::sliding) {
+    out.end = scenes::slide_state_name(state);
+  }
+  out.contacts = floor.contacts;
+  out.impulse = scenes::floor_impulse<Dim>(floor);
+  out.mu_from_impulse = out.impulse[1] > 0.0 ? -out.impulse.dot(u) / out.impulse[1] : 0.0;
+  const double t_fit = out.first_contact_time >= 0.0 ? out.first_contact_time + s.fit_skip : out.run.time + 1.0;
+  out.phases = analysis::split_sliding_phases(t_series, v_series, t_fit, s.phases);
+  out.friction = analysis::estimate_friction(t_series, v_series, d.g, t_fit, out.phases.t_break);
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return out;
+}
+
+}  // namespace springs::experiments

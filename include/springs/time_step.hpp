@@ -1,0 +1,132 @@
+#pragma once
+/// \file time_step.hpp
+/// The time-step policy of every run: --dt auto, substeps below the stability limit, and the
+/// refusal of an unstable step unless forced, in one function returning one plan.
+
+#include <springs/integrators/integrator.hpp>
+#include <springs/io/json.hpp>
+#include <springs/stability.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace springs {
+
+/// --dt auto takes this fraction of the chosen integrator's stability limit: a margin for the
+/// estimate's linearisation about the start (stretched springs, contacts, the other modes'
+/// damping) and for accuracy, which near the limit is poor for every method.
+constexpr double auto_time_step_fraction = 0.5;
+
+/// Automatic substeps split dt into the fewest equal steps below this fraction of the limit
+/// (a margin for contacts and for the linearisation of the estimate).
+constexpr double substep_limit_fraction = 0.9;
+
+/// What the user asked for.
+struct TimeStepRequest {
+  double dt = 1e-3;         ///< the step asked for [time]; ignored when automatic
+  bool automatic = false;   ///< --dt auto
+  long substeps = 1;        ///< integrator steps per dt; 0 = as few as keep dt/substeps stable
+  bool has_substeps = false;  ///< the app offers --substeps (named in the refusal)
+  bool force = false;       ///< run even above the limit
+  double fallback = 1e-3;   ///< dt for auto when nothing limits the step (no springs, no damping) [time]
+};
+
+/// The time step of a run and where it came from.
+struct TimeStepPlan {
+  StabilityEstimate estimate;  ///< stiffest mode of the scene at the start (computed once per run)
+  IntegratorKind integrator = IntegratorKind::leapfrog;
+  double limit = 0.0;          ///< the integrator's largest stable dt [time]; 0 = none, infinity = any
+  double dt = 0.0;             ///< the output (sampling) step [time]
+  long substeps = 1;           ///< integrator steps per dt
+  double dt_used = 0.0;        ///< dt / substeps, the step integrated with [time]
+  bool automatic = false;      ///< dt = auto_time_step_fraction * limit (or of leap-frog's, see plan_time_step)
+  bool forced = false;         ///< dt_used is not below the limit: run because of force
+};
+
+/// Plans the step of integrator `kind` on a scene with stiffest mode `est`:
+///   dt: the request's, or with automatic auto_time_step_fraction of the limit; for an
+///     unconditionally stable method, of the leap-frog limit (the step that still resolves the
+///     stiffest mode: beyond it accuracy, not stability, sets dt); with no limit at all,
+///     `fallback`;
+///   substeps 0: ceil(dt / (substep_limit_fraction limit)) equal substeps (1 without a finite limit);
+///   otherwise the request's substeps, and dt/substeps at or above the limit is refused with
+///     std::invalid_argument (exit 2 in the apps) naming the limit and the ways out, unless force.
+inline TimeStepPlan plan_time_step(IntegratorKind kind, const StabilityEstimate& est, const TimeStepRequest& r) {
+  TimeStepPlan p;
+  p.estimate = est;
+  p.integrator = kind;
+  p.limit = stable_time_step(kind, est);
+  p.automatic = r.automatic;
+  const std::string name = integrator_name(kind);
+  p.dt = r.dt;
+  if (r.automatic) {
+    const double base = std::isfinite(p.limit) ? p.limit : stable_time_step(IntegratorKind::leapfrog, est);
+    if (!(base > 0.0)) {
+      std::ostringstream msg;
+      msg << "--dt auto: " << name << " is unstable at every dt for this scene (omega_max = " << est.omega_max
+          << "/time, no damping); choose another --integrator, or give --dt with --force";
+      throw std::invalid_argument(msg.str());
+    }
+    p.dt = std::isfinite(base) ? auto_time_step_fraction * base : r.fallback;
+  }
+  if (r.substeps == 0 && p.limit > 0.0) {
+    p.substeps = std::isfinite(p.limit)
+                     ? std::max(1L, static_cast<long>(std::ceil(p.dt / (substep_limit_fraction * p.limit))))
+                     : 1L;
+  } else {
+    p.substeps = std::max(1L, r.substeps);
+  }
+  p.dt_used = p.dt / static_cast<double>(p.substeps);
+  if (!(p.dt_used < p.limit)) {
+    if (!r.force) {
+      std::ostringstream msg;
+      if (r.has_substeps) {
+        msg << "dt/substeps = " << p.dt_used << " is not below the " << name << " stability limit " << p.limit;
+      } else {
+        msg << "--dt " << p.dt << " is not below the stability limit " << p.limit << " of " << name;
+      }
+      msg << " for this scene (omega_max = " << est.omega_max << "/time, damping rate " << est.damping_rate
+          << "/time), so the run would blow up; use --dt auto (" << auto_time_step_fraction << " of the limit)";
+      if (r.has_substeps && p.limit > 0.0) {
+        msg << ", --substeps " << static_cast<long>(std::ceil(p.dt / (substep_limit_fraction * p.limit)))
+            << " (or 0 for automatic)";
+      }
+      msg << ", a smaller --dt, another --integrator (backward-euler has no limit), or --force to run anyway";
+      throw std::invalid_argument(msg.str());
+    }
+    p.forced = true;
+  }
+  return p;
+}
+
+/// One line for stdout: the estimate, the limit and the step.
+inline std::string time_step_report(const TimeStepPlan& p) {
+  std::ostringstream s;
+  s << "stability: omega_max = " << p.estimate.omega_max << "/time, damping rate " << p.estimate.damping_rate
+    << "/time; " << integrator_name(p.integrator) << " limit dt < " << p.limit << "; dt = " << p.dt;
+  if (p.automatic) s << " (auto)";
+  if (p.substeps > 1) s << " in " << p.substeps << " substeps of " << p.dt_used;
+  if (p.forced) s << " (ABOVE the limit: --force)";
+  return s.str();
+}
+
+inline io::Json time_step_json(const TimeStepPlan& p) {
+  io::Json j = io::Json::object();
+  j["omega_max"] = p.estimate.omega_max;
+  j["damping_rate"] = p.estimate.damping_rate;
+  j["leapfrog_dt_limit"] = p.estimate.leapfrog_dt;
+  j["integrator"] = integrator_name(p.integrator);
+  j["dt_limit"] = p.limit;
+  j["dt"] = p.dt;
+  j["substeps"] = p.substeps;
+  j["dt_used"] = p.dt_used;
+  j["auto"] = p.automatic;
+  j["safety_fraction"] = auto_time_step_fraction;
+  j["forced"] = p.forced;
+  return j;
+}
+
+}  // namespace springs
