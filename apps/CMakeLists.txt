@@ -10,13 +10,14 @@ if(SPRINGS_HAVE_RENDER)
   target_link_libraries(springs_app_support INTERFACE springs::render)
 endif()
 
-foreach(app ex1_random ex2_spring ex3_micro ex4_macro)
+foreach(app ex1_random ex2_spring ex3_micro ex4_macro bonus1_slide3d)
   add_executable(${app} ${app}.cpp)
   target_link_libraries(${app} PRIVATE springs_app_support)
   target_compile_options(${app} PRIVATE -Wall -Wextra)
   install(TARGETS ${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
 
-# The ex3 sweep runs its surfaces on std::thread workers.
+# The ex3 and bonus1 sweeps run its surfaces on std::thread workers.
 find_package(Threads REQUIRED)
 target_link_libraries(ex3_micro PRIVATE Threads::Threads)
+target_link_libraries(bonus1_slide3d PRIVATE Threads::Threads)

@@ -107,6 +107,16 @@ springs_app_test(NAME ex3.sweep APP ex3_micro ARGS --sweep --surfaces 5
 springs_app_test(NAME ex3.rk4 APP ex3_micro ARGS --v0 7 --integrator rk4
   CHECKS "s['results']['stability']['integrator'] == 'rk4'" "s['results']['end'] == 'left_surface'"
          "0.05 < s['results']['friction']['mu'] < 0.4")
+# kd = 0 on 200 circles: the object creeps at ~0.8 after the deceleration; the fit leaves it out.
+springs_app_test(NAME ex3.long_surface_creep APP ex3_micro ARGS --v0 7 --circles 200
+  CHECKS "s['results']['phases']['creeping']" "s['results']['phases']['creep_duration'] > 5"
+         "s['results']['friction']['t_end'] < s['results']['time_reached'] - 5"
+         "0.3 < s['results']['phases']['creep_mean_speed'] < 1.5")
+springs_app_test(NAME ex3.direction_180_positions APP ex3_micro ARGS --v0 7 --direction 180 --layout positions
+  CHECKS "s['results']['direction_of_travel'][0] == -1" "s['results']['end'] == 'left_surface'"
+         "0.05 < s['results']['mu_from_impulse'] < 0.4" "s['parameters']['layout'] == 'positions'")
+springs_app_test(NAME ex3.bad_direction_2d APP ex3_micro ARGS --direction 90 EXPECT_CODE 2
+  STDERR_REGEX "option --direction: value 90.* is not allowed in 2D" NO_OUTPUT)
 springs_app_test(NAME ex3.bad_sweep_list APP ex3_micro ARGS --sweep --sweep-v0 3,x EXPECT_CODE 2
   STDERR_REGEX "option --sweep-v0: value 'x' is not allowed" NO_OUTPUT)
 
@@ -145,4 +155,35 @@ if(SPRINGS_HAVE_RENDER)
 else()
   springs_app_test(NAME frames.unavailable APP ex2_spring ARGS --part a --frames EXPECT_CODE 2
     STDERR_REGEX "this build has no rendering" NO_OUTPUT)
+endif()
+
+# ---- bonus1 ---------------------------------------------------------------------------------------
+springs_app_test(NAME bonus1.default APP bonus1_slide3d ARGS --scenario ${S}/bonus1_default.toml
+  CHECKS "s['status'] == 'stopped'" "s['results']['end'] == 'left_surface'" "s['floor'] == 'spheres'"
+         "0.05 < s['results']['friction']['mu'] < 0.4" "s['results']['friction']['trusted']"
+         "abs(s['results']['mu_from_impulse'] - s['results']['friction']['mu']) < 0.05"
+         "len(s['results']['impulse']) == 3" "s['results']['energy']['dissipated'] > 0"
+         "s['results']['stability']['substeps'] == 1")
+springs_app_test(NAME bonus1.micro APP bonus1_slide3d ARGS --scenario ${S}/bonus1_micro.toml
+  CHECKS "s['parameters']['kd'] == 0" "s['results']['end'] == 'left_surface'"
+         "s['results']['energy']['max_total_drift_relative_to_initial_kinetic'] < 2e-3")
+# One layer on cylinders is the 2D run of ex4a (test_slide3d.cpp checks it to round-off).
+springs_app_test(NAME bonus1.cylinders_one_layer APP bonus1_slide3d ARGS --floor cylinders --layers 1
+  CHECKS "s['floor'] == 'cylinders'" "s['results']['contacts'] == 29" "abs(s['results']['friction']['mu'] - 0.167841) < 1e-5")
+springs_app_test(NAME bonus1.direction_45 APP bonus1_slide3d ARGS --direction 45 --circles 40 --floor-depth 40 --layout positions
+  CHECKS "abs(s['results']['direction_of_travel'][0] - 0.5 ** 0.5) < 1e-12" "s['results']['friction']['trusted']"
+         "s['parameters']['layout'] == 'positions'")
+springs_app_test(NAME bonus1.sweep APP bonus1_slide3d ARGS --sweep --surfaces 3 --sweep-v0 4,6
+  CHECKS "s['results']['finished_runs'] == 6" "not s['results']['partial']" "'ci95' in s['results']['velocity_dependence']")
+springs_app_test(NAME bonus1.bad_layers APP bonus1_slide3d ARGS --layers 0 EXPECT_CODE 2
+  STDERR_REGEX "option --layers: value 0 is not allowed .allowed: .1, 1000..\n" NO_OUTPUT)
+springs_app_test(NAME bonus1.bad_direction APP bonus1_slide3d ARGS --direction nan EXPECT_CODE 2
+  STDERR_REGEX "option --direction: value nan is not allowed" NO_OUTPUT)
+springs_app_test(NAME bonus1.object_does_not_fit APP bonus1_slide3d ARGS --circles 4 EXPECT_CODE 2
+  STDERR_REGEX "does not fit over the floor" NO_OUTPUT)
+springs_app_test(NAME bonus1.unstable_refused APP bonus1_slide3d ARGS --ks 1000 --kd 50 --dt 0.01 --substeps 1 EXPECT_CODE 2
+  STDERR_REGEX "dt/substeps = 0.01 is not below the leapfrog stability limit" NO_OUTPUT)
+if(SPRINGS_HAVE_RENDER)
+  springs_app_test(NAME frames.bonus1 APP bonus1_slide3d ARGS --t-end 0.2 --frames --size 160x90
+    CHECKS "s['results']['frames']['frames'] >= 12")
 endif()

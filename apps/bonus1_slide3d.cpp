@@ -1,0 +1,118 @@
+/// bonus1_slide3d: bonus exercise 1 (section 3.6), the sliding object of exercises 3 and 4 in
+/// 3D: an Nc x Nr x Nz lattice sliding over rigid spheres on a jittered square grid (or over the
+/// 2D circles extended along z as cylinders), in any direction of the floor plane. The same
+/// library experiment as ex3_micro and ex4_macro: friction from the centre-of-mass velocity over
+/// the decelerating phase, the impulse ratio, the energy bookkeeping; --sweep over many floors.
+
+#include "common/app.hpp"
+#include "common/frames3d.hpp"
+#include "common/sliding.hpp"
+
+#include <springs/colliders/circle_surface.hpp>
+#include <springs/colliders/sphere_floor.hpp>
+#include <springs/experiments/slide.hpp>
+#include <springs/io/csv_writer.hpp>
+#include <springs/scenes/sliding_object.hpp>
+
+#include <algorithm>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+using namespace springs;
+using springs::io::CsvWriter;
+using springs::io::Json;
+
+namespace {
+
+struct Bonus1Options {
+  bool sweep = false;
+  std::string sweep_speeds = "5";
+  long surfaces = 20, threads = 0;
+  std::string out_dir = "out/bonus1_slide3d";
+  app::FrameOptions frames;
+};
+
+/// Plans, checks and runs on floor type Floor; everything is validated before any output.
+template <class Floor>
+int run_on(const app::Parameters& p, scenes::SlidingObjectDefinition& d, experiments::SlideSettings& s,
+           app::SlideOptionText& text, const Bonus1Options& o, const std::string& floor_name) {
+  std::vector<double> speeds;
+  if (o.sweep) speeds = app::parse_number_list(o.sweep_speeds, "sweep-v0", {0.0, 1000.0, true, false}, 1);
+  const TimeStepPlan plan = app::plan_slide<3, Floor>(d, s, text);
+
+  const auto out = app::make_output_dir(o.out_dir);
+  Json summary = app::summary_head("bonus1_slide3d", p);
+  summary["floor"] = floor_name;
+  if (o.sweep) return app::slide_sweep_main<3, Floor>(d, s, plan, speeds, o.surfaces, o.threads, out, summary);
+
+  CsvWriter csv((out / "slide3d.csv").string(), experiments::slide_csv_header<3>());
+  std::unique_ptr<app::FrameRecorder3D> recorder;
+  const double size = d.spacing * static_cast<double>(std::max({d.cols, d.rows, d.layers}));
+  if (o.frames.enabled) recorder = std::make_unique<app::FrameRecorder3D>(o.frames, out / "frames", size);
+  const double radius = 0.15 * d.spacing;
+  experiments::SlideOutcome<3> r;
+  try {
+    r = experiments::run_slide<3, Floor>(d, s, plan, &csv, [&](double t, const scenes::SlidingModel<3, Floor>& m) {
+      if (recorder) recorder->capture(t, m, radius);
+    });
+  } catch (const SimulationError& e) {
+    app::record_failure(summary, e);
+    summary.save((out / "summary.json").string());
+    throw;
+  }
+  app::record_status(summary, r.run);
+  summary["results"] = app::slide_json(r, d);
+  summary["results"]["csv"] = "slide3d.csv";
+  if (recorder) summary["results"]["frames"] = recorder->finish(r.wall_seconds);
+  std::cout << "object " << d.cols << " x " << d.rows << " x " << d.layers << " (" << d.cols * d.rows * d.layers
+            << " particles) on " << floor_name << ", direction " << d.direction << " deg\n";
+  std::cout << app::slide_report(r, d);
+  summary.save((out / "summary.json").string());
+  std::cout << "wrote " << csv.path() << " and " << (out / "summary.json").string() << " (" << r.wall_seconds
+            << " s)\n";
+  return r.run.status == RunStatus::interrupted ? app::exit_interrupted : app::exit_ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return app::run_main("bonus1_slide3d", [&]() -> int {
+    scenes::SlidingObjectDefinition d;  // exercise 4a's object, 8 long, 4 high, 4 deep
+    d.layers = 4;
+    d.kd = 5.0;
+    d.floor_depth = 8;
+    experiments::SlideSettings s;
+    app::SlideOptionText text;
+    text.dt = app::TimeStep{0.01};
+    Bonus1Options o;
+    o.frames.speed = 0.5;
+    std::string floor = "spheres";
+    app::Parameters p("bonus1_slide3d",
+                      "Bonus exercise 1 (section 3.6): the sliding object in 3D. An Nc x Nr x Nz particle-spring "
+                      "object (length along --direction, height along y, depth across) slides over rigid spheres on a "
+                      "jittered square grid, or with --floor cylinders over the 2D circles extended along z. Defaults: "
+                      "exercise 4a's parameters (m = 1, ks = 100, kd = 5, g = 1, dt = 0.01, v0 = 5) on 16 x 8 spheres "
+                      "of R = L. Prints mu from the centre-of-mass velocity over the decelerating phase, the impulse "
+                      "ratio and the energy bookkeeping. Writes slide3d.csv and summary.json to --out. --sweep: mu "
+                      "over many floors.");
+    app::add_slide_options(p, d, s, text, 3);
+    p.add("floor", floor, "the rough floor", {"spheres", "cylinders"});
+    p.add_flag("sweep", o.sweep, "run --surfaces random floors for each --sweep-v0 instead of a single run");
+    p.add_text("sweep-v0", o.sweep_speeds, "comma-separated initial speeds of the sweep [length/time]");
+    p.add("surfaces", o.surfaces, "random floors (seeds seed, seed+1, ...) per speed in the sweep", "floors",
+          app::Range::closed(2, 1e6));
+    p.add("threads", o.threads, "worker threads of the sweep; 0 = one per core", "threads", app::Range::closed(0, 256));
+    p.add_text("out", o.out_dir, "output folder");
+    app::add_frame_options(p, o.frames);
+    if (!p.parse(argc, argv)) return app::exit_ok;
+    app::validate_frame_options(o.frames);
+    app::apply_slide_options(text, d, s);
+    if (o.sweep && o.frames.enabled) {
+      throw app::UsageError("option --frames: not available with --sweep (frames are of a single run)");
+    }
+    if (floor == "cylinders") return run_on<CircleSurface>(p, d, s, text, o, floor);
+    return run_on<SphereFloor>(p, d, s, text, o, floor);
+  });
+}
