@@ -86,6 +86,7 @@ Matrix<Dim> fast_forces(const ParticleSystem<Dim>& s, const std::vector<Spring>&
   SpringForce force;
   force.springs = SpringList::build(s.size(), springs);
   force.threads = threads;
+  force.springs_per_thread = 0;  // every requested thread, even on these small lists
   Matrix<Dim> f = base;
   force.accumulate(s, f);
   return f;
@@ -147,6 +148,7 @@ TEST_CASE("spring kernel follows a newly assigned list and thread count", "[spri
   SpringForce force;
   force.springs = SpringList::build(s.size(), first);
   force.threads = 2;
+  force.springs_per_thread = 0;
   Matrix<2> f = Matrix<2>::Zero(s.size(), 2);
   force.accumulate(s, f);
   force.springs = SpringList::build(s.size(), second);
@@ -163,4 +165,18 @@ TEST_CASE("spring kernel follows a newly assigned list and thread count", "[spri
   Matrix<2> h = Matrix<2>::Zero(s.size(), 2);
   copy.accumulate(s, h);
   CHECK((h.array() == f.array()).all());
+}
+
+TEST_CASE("spring threads follow the list size", "[spring_kernel]") {
+  SpringForce force;
+  force.springs = SpringList::build(4, {Spring{0, 1, 1.0, 1.0, 0.0}, Spring{1, 2, 1.0, 1.0, 0.0}, Spring{2, 3, 1.0, 1.0, 0.0}});
+  force.threads = 4;
+  force.springs_per_thread = 2;
+  CHECK(force.active_threads() == 1);  // 3 springs: one thread's worth
+  force.springs_per_thread = 1;
+  CHECK(force.active_threads() == 3);  // one per spring, below the cap of 4
+  force.springs_per_thread = 0;
+  CHECK(force.active_threads() == 4);  // 0: always the cap
+  force.threads = 1;
+  CHECK(force.active_threads() == 1);
 }

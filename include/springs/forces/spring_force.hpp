@@ -196,22 +196,28 @@ struct SpringForceCache {
 /// Kernels: a lattice-like list (few distinct b - a, e.g. every lattice of scenes/lattice.hpp)
 /// is evaluated in diagonal form (detail::SpringDiagonals: contiguous reads and writes, no
 /// index gathers); any other list by the CSR kernel below (chunks gathered through the indices).
-/// Both are derived from `springs` on the first accumulate() and again whenever `threads` changes
+/// Both are derived from `springs` on the first accumulate() and again whenever the thread count changes
 /// or `springs` is assigned a list of another size or storage. After editing `springs` in place
 /// (its topology, or its rest lengths, ks or kd, which the diagonal form copies) or copy-assigning
 /// a list of the same size, call refresh().
 ///
-/// Threads: with threads = 1 (the default, best below some 10^4 springs) accumulate() runs on the
-/// caller. With threads > 1 the work is split over a persistent pool owned by this force: the
-/// diagonal kernel splits its two passes by particle ranges, the CSR kernel its rows by spring
-/// counts (SpringPartition).
+/// Threads: `threads` is the most threads the force may use; it uses one per
+/// `springs_per_thread` springs, between 1 and `threads` (active_threads()), so that a small
+/// system never pays for a dispatch that costs more than its work (the default is the measured
+/// cross-over, docs/performance.md; set springs_per_thread = 0 to use `threads` at every size).
+/// With one active thread accumulate() runs on the caller; with more the work is split over a
+/// persistent pool owned by this force: the diagonal kernel splits its two passes by particle
+/// ranges, the CSR kernel its rows by spring counts (SpringPartition).
 ///
 /// Determinism: every spring's force comes from one compiled loop per kernel, and each row of f
 /// receives its contributions in the same order whatever the thread count, so the result is
 /// bit-identical for 1, 2, ... threads (tests/test_spring_kernel.cpp).
 struct SpringForce {
   SpringList springs;  ///< the springs (CSR), setup data
-  int threads = 1;     ///< threads that accumulate the force, >= 1 (1: the calling thread only)
+  int threads = 1;     ///< most threads that accumulate the force, >= 1 (1: the calling thread only)
+  /// Springs per active thread (see active_threads()); 0: always `threads`. The default is the
+  /// 2-thread cross-over measured by benchmarks/throughput.cpp on 2D and 3D lattices.
+  Index springs_per_thread = 100000;
   mutable detail::SpringForceCache cache;  ///< derived from springs and threads; see refresh()
 
   /// Forgets everything derived from `springs` (rebuilt on the next accumulate()).
@@ -221,33 +227,106 @@ struct SpringForce {
     cache.partition = detail::SpringPartition{};
   }
 
+  /// Threads this force runs on: one per springs_per_thread springs, at least 1, at most `threads`.
+  int active_threads() const {
+    if (threads <= 1) return 1;
+    if (springs_per_thread <= 0) return threads;
+    return static_cast<int>(std::clamp<Index>(springs.size() / springs_per_thread, 1, threads));
+  }
+
   /// f += spring forces at the system's x and v. Allocates nothing once the cache is built.
   /// Lattice-like lists (few distinct b - a) take the diagonal kernel (SpringDiagonals), any
   /// other list the CSR kernel; both for any thread count.
   template <int Dim>
   void accumulate(const ParticleSystem<Dim>& s, Matrix<Dim>& f) const {
     assert(springs.particle_count() == s.size() && f.rows() == s.size() && "springs built for another system");
-    if (!cache.diagonals.built_for(springs, Dim)) {
-      cache.diagonals = detail::SpringDiagonals::build(springs, Dim);
-      cache.ring_stride = 0;
-    }
-    if (cache.diagonals.usable()) {
+    if (prepare_diagonals<Dim>()) {
       accumulate_diagonals(s, f);
       return;
     }
-    if (threads <= 1) {
+    const int parts = active_threads();
+    if (parts <= 1) {
       accumulate_rows(s, f, 0, springs.particle_count());
       return;
     }
-    if (!cache.partition.built_for(springs, threads)) cache.partition = detail::SpringPartition::build(springs, threads);
-    if (!cache.pool || cache.pool->size() != threads) cache.pool = std::make_unique<detail::ThreadPool>(threads);
+    if (!cache.partition.built_for(springs, parts)) cache.partition = detail::SpringPartition::build(springs, parts);
+    detail::ThreadPool& pool = pool_of(parts);
     const detail::SpringPartition& p = cache.partition;
     auto block = [&](int t) {
       const auto b = static_cast<std::size_t>(t);
       accumulate_incoming(s, f, p.incoming[b], p.incoming_from.data() + p.incoming_begin(b));
       accumulate_rows(s, f, p.first[b], p.first[b + 1]);
     };
-    cache.pool->run(block);
+    pool.run(block);
+  }
+
+  /// One leap-frog step, Eqs. (32)-(33), fused with the force evaluation that ends it, for a
+  /// system whose forces are these springs and (WithGravity) gravity g along -y, in one sweep
+  /// over memory: chunk by chunk of particles, the kick v += dt M^-1 f and drift x += dt v run
+  /// max_delta particles ahead of the spring pass, which then sets f = springs (- m g e_y) of
+  /// the chunk. Every slot reads particles that have moved already and every particle is kicked
+  /// before its force is overwritten. The same arithmetic, in the same order, as the unfused
+  /// step (kick, drift, f = 0, springs, gravity): the same bits (tests/test_fused_step.cpp).
+  /// Threads: phase 1 moves the first and last max_delta particles of each thread's range (the
+  /// ones its neighbours' springs read), phase 2 runs the sweep over each range.
+  /// Returns false, having done nothing, when the springs do not take the diagonal kernel.
+  template <bool WithGravity, int Dim>
+  bool fused_leapfrog_step(ParticleSystem<Dim>& s, double dt, double g) const {
+    assert(springs.particle_count() == s.size() && "springs built for another system");
+    if (!prepare_diagonals<Dim>()) return false;
+    const detail::SpringDiagonals& diag = cache.diagonals;
+    const Index n = s.size();
+    const Index reach = diag.max_delta;
+    int parts = active_threads();
+    while (parts > 1 && n / parts < 2 * reach) --parts;  // the edges of a range must not overlap
+    double* x = s.x.data();
+    double* v = s.v.data();
+    double* f = s.f.data();
+    const double* inverse_mass = s.inverse_mass.data();
+    const double* mass = s.mass.data();
+    auto move = [=](Index p0, Index p1) {
+      for (Index i = p0; i < p1; ++i) {
+        for (int d = 0; d < Dim; ++d) {
+          v[i * Dim + d] += dt * (inverse_mass[i] * f[i * Dim + d]);  // Eq. (32)
+          x[i * Dim + d] += dt * v[i * Dim + d];                        // Eq. (33)
+        }
+      }
+    };
+    // The spring pass over [lo, hi), moving [moved, move_end) ahead of it.
+    auto sweep = [&](Index lo, Index hi, Index moved, Index move_end, double* ring) {
+      auto before = [&](Index c0, Index c1) {
+        const Index want = std::min(c1 + reach, move_end);
+        if (want > moved) {
+          move(moved, want);
+          moved = want;
+        }
+        std::fill(f + c0 * Dim, f + c1 * Dim, 0.0);
+      };
+      auto after = [&](Index c0, Index c1) {
+        if constexpr (WithGravity) {
+          for (Index i = c0; i < c1; ++i) f[i * Dim + 1] -= g * mass[i];
+        }
+      };
+      diag.accumulate<Dim>(x, v, f, lo, hi, ring, before, after);
+    };
+    if (parts == 1) {
+      sweep(0, n, 0, n, cache.rings.data());
+      return true;
+    }
+    detail::ThreadPool& pool = pool_of(parts);
+    const auto count = static_cast<Index>(parts);
+    auto edges = [&](int t) {
+      const Index lo = n * t / count, hi = n * (t + 1) / count;
+      move(lo, lo + reach);
+      move(hi - reach, hi);
+    };
+    pool.run(edges);
+    auto middle = [&](int t) {
+      const Index lo = n * t / count, hi = n * (t + 1) / count;
+      sweep(lo, hi, lo + reach, hi - reach, cache.rings.data() + cache.ring_stride * static_cast<std::size_t>(t));
+    };
+    pool.run(middle);
+    return true;
   }
 
   template <int Dim>
@@ -271,30 +350,46 @@ struct SpringForce {
  private:
   /// The diagonal kernel: every diagonal's F over its slots, then each particle's gather; with
   /// threads > 1 both passes are split into equal ranges, one per thread, with a barrier between.
+  /// Builds the diagonal form when the list or Dim changed and sizes a force window per thread
+  /// (for `threads`, so a change of active_threads() allocates nothing). False when the list does
+  /// not take the diagonal kernel.
+  template <int Dim>
+  bool prepare_diagonals() const {
+    auto& diag = cache.diagonals;
+    if (!diag.built_for(springs, Dim)) {
+      diag = detail::SpringDiagonals::build(springs, Dim);
+      cache.ring_stride = 0;
+    }
+    if (!diag.usable()) return false;
+    const auto parts = static_cast<std::size_t>(std::max(threads, 1));
+    if (cache.ring_stride == 0) cache.ring_stride = diag.prepare();
+    if (cache.rings.size() != cache.ring_stride * parts) cache.rings.assign(cache.ring_stride * parts, 0.0);
+    return true;
+  }
+
+  /// The pool for `parts` threads (made on first use and when the count changes).
+  detail::ThreadPool& pool_of(int parts) const {
+    if (!cache.pool || cache.pool->size() != parts) cache.pool = std::make_unique<detail::ThreadPool>(parts);
+    return *cache.pool;
+  }
+
   template <int Dim>
   void accumulate_diagonals(const ParticleSystem<Dim>& s, Matrix<Dim>& f) const {
-    auto& diag = cache.diagonals;
-    const auto parts = static_cast<std::size_t>(std::max(threads, 1));
-    if (cache.ring_stride == 0) {
-      cache.ring_stride = diag.prepare();
-      cache.rings.assign(cache.ring_stride * parts, 0.0);
-    } else if (cache.rings.size() != cache.ring_stride * parts) {
-      cache.rings.assign(cache.ring_stride * parts, 0.0);
-    }
+    const auto& diag = cache.diagonals;
     const double* x = s.x.data();
     const double* v = s.v.data();
     const Index n = s.size();
+    const int parts = active_threads();
     if (parts == 1) {
       diag.accumulate<Dim>(x, v, f.data(), 0, n, cache.rings.data());
       return;
     }
-    if (!cache.pool || cache.pool->size() != threads) cache.pool = std::make_unique<detail::ThreadPool>(threads);
     const auto count = static_cast<Index>(parts);
     auto block = [&](int t) {
       diag.accumulate<Dim>(x, v, f.data(), n * t / count, n * (t + 1) / count,
                            cache.rings.data() + cache.ring_stride * static_cast<std::size_t>(t));
     };
-    cache.pool->run(block);
+    pool_of(parts).run(block);
   }
 
   /// The springs of rows [begin, end), in index order: f_b -= f_ab where b is in [begin, end)

@@ -2,6 +2,7 @@
 /// \file leapfrog.hpp
 /// The leap-frog integrator of the exercise, Eqs. (32)-(33).
 
+#include <springs/integrators/fused_step.hpp>
 #include <springs/particle_system.hpp>
 
 namespace springs {
@@ -32,8 +33,13 @@ struct LeapFrog {
     s.v.noalias() -= (0.5 * dt) * (s.inverse_mass.asDiagonal() * s.f);
   }
 
+  /// A model of springs (and gravity) without colliders whose springs take the diagonal kernel
+  /// steps in one fused sweep (detail::FusedLeapFrog); the same bits as the passes below.
   template <class M>
   void step(M& model, double dt) {
+    if constexpr (detail::FusedLeapFrog<M>::applies) {
+      if (detail::FusedLeapFrog<M>::step(model, dt)) return;
+    }
     auto& s = model.system;
     s.v.noalias() += dt * (s.inverse_mass.asDiagonal() * s.f);  // Eq. (32)
     s.x.noalias() += dt * s.v;                                   // Eq. (33)
