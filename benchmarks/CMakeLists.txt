@@ -19,7 +19,7 @@ if(SPRINGS_BUILD_TESTS)
   add_test(NAME benchmark.throughput_smoke
     COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:throughput> "-DARGS=--max-side|32|--seconds|0.02"
       -DCSV=${CMAKE_CURRENT_BINARY_DIR}/throughput_smoke.csv
-      "-DHEADER=cols,rows,particles,springs,threads,kernel,ns_per_call_best"
+      "-DHEADER=dim,lattice,particles,springs,threads,kernel,ns_per_call_best"
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_benchmark_smoke.cmake)
 endif()
 

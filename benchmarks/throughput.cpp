@@ -1,29 +1,33 @@
-// Throughput of the spring force kernel and of the full leap-frog step on 2D lattices, from the
-// ex3 size (8 x 4 = 32 particles, 94 springs) to 1000 x 1000 (10^6 particles, ~4 x 10^6
-// springs), on 1 and 2 threads, double precision, kd > 0, gravity on, no collisions; plus a
-// STREAM triad measurement of the memory bandwidth and the bandwidth bound it sets.
+// Throughput of the spring force kernel and of the full leap-frog step on 2D lattices from the
+// ex3 size (8 x 4 = 32 particles, 94 springs) to 1000 x 1000 (10^6 particles, ~4 x 10^6 springs)
+// and 3D lattices from the ex4 object (8 x 4 x 4) to 100 x 100 x 100 (~1.3 x 10^7 springs), on 1
+// and 2 threads, double precision, kd > 0, gravity on, no collisions. Beside the library, in the
+// same run, a plain loop of the same step (written below: one loop over the springs, one fused
+// kick + drift + force-reset loop), and the machine's limits: the STREAM triad bandwidth and
+// the cost of the square root and divide each spring needs.
 //
 // Usage: throughput [RESULTS.csv] [--max-side N] [--seconds S]
-//   --max-side N  largest lattice side (default 1000; the smoke test uses 32)
+//   --max-side N  largest 2D lattice side (default 1000; the smoke test uses 32); 3D lattices
+//                 up to a side of N / 10
 //   --seconds S   measuring time per configuration (default 1.0), split into 7 repetitions;
 //                 the table reports the best and the median repetition.
-// Prints a table and writes one CSV row per (lattice, threads, kernel) to RESULTS.csv.
+// Prints a table and writes one CSV row per (lattice, threads, kernel) to RESULTS.csv. Kernels:
+// force (SpringForce::accumulate), step (LeapFrog::step, fused), plain (the loop below), auto:N
+// (the step with SpringForce's own thread choice, N threads).
 
 #include "perturbed_lattice.hpp"
 
-#include <springs/forces/force_set.hpp>
-#include <springs/forces/gravity.hpp>
-#include <springs/forces/spring_force.hpp>
 #include <springs/integrators/leapfrog.hpp>
-#include <springs/model.hpp>
-#include <springs/scenes/lattice.hpp>
+
+#include <Eigen/Core>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <random>
 #include <string>
 #include <thread>
 #include <vector>
@@ -33,7 +37,6 @@ using namespace springs;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-using benchmarks::LatticeModel;
 
 constexpr int repetitions = 7;
 
@@ -67,13 +70,6 @@ Timing time_calls(Fn&& fn, double seconds) {
   return {ns.front(), ns[ns.size() / 2]};
 }
 
-/// The ex3 lattice shape scaled up: cols x rows particles, kd = 0.1, g = 1, on `threads` threads.
-LatticeModel make_model(long cols, long rows, int threads) {
-  LatticeModel m = benchmarks::perturbed_lattice(cols, rows, 0.1, 1.0);
-  m.forces.get<SpringForce>().threads = threads;
-  return m;
-}
-
 /// STREAM triad a = b + s c over arrays of `n` doubles on `threads` threads: best of 5 [bytes/s],
 /// counting 24 bytes per element (the STREAM convention: no write-allocate traffic).
 double triad_bandwidth(std::size_t n, int threads) {
@@ -100,13 +96,155 @@ double triad_bandwidth(std::size_t n, int threads) {
   return 24.0 * static_cast<double>(n) / best;
 }
 
-/// Bytes one call moves to and from memory at the least, for a lattice of n particles and s
-/// springs. The lattice takes SpringForce's diagonal kernel with uniform parameters: it streams an
-/// 8-byte empty-slot mask per spring, reads x and v and reads and writes f once, 16 bytes each in
-/// 2D (its force window stays in cache). The step adds the leap-frog update (read f, 1/m, v, x;
-/// write v, x) and zeroing f.
-double force_bytes(double n, double s) { return 8.0 * s + 4.0 * 16.0 * n; }
-double step_bytes(double n, double s) { return force_bytes(n, s) + (16.0 + 8.0 + 4.0 * 16.0 + 16.0) * n; }
+/// The arithmetic floor of Eq. (5) on one core: c = (ks L |r| - kd rdot.r)/|r|^2 - ks over
+/// 256 lanes in L1 (packed, as the kernel does it), best of 5 [ns per spring]. One square root
+/// and one divide per spring; the few multiplies and adds hide behind them.
+double sqrt_divide_ns() {
+  using Lane = Eigen::Array<double, 256, 1>;
+  Lane length2 = Lane::LinSpaced(0.9, 1.1), rate = Lane::LinSpaced(-0.1, 0.1), c;
+  double sink = 0.0;
+  double best = 1e300;
+  const int calls = 4000;
+  for (int r = 0; r < 5; ++r) {
+    const auto t0 = Clock::now();
+    for (int k = 0; k < calls; ++k) {
+      c = (100.0 * length2.sqrt() - 0.1 * rate) / length2 - 100.0;
+      length2[k & 255] += 1e-300 * c[(k + 1) & 255];  // a dependency, so no call is skipped
+    }
+    best = std::min(best, std::chrono::duration<double, std::nano>(Clock::now() - t0).count() / (256.0 * calls));
+    sink += c.sum();
+  }
+  if (!std::isfinite(sink)) std::fprintf(stderr, "sqrt/divide: non-finite result\n");
+  return best;
+}
+
+/// The plain loop of the same step, as one would write it for this one scene: springs in
+/// coordinate form (a, b, L) with uniform ks and kd, state in flat arrays; per step one loop over
+/// the springs (Eq. 5, f_a += f_ab, f_b -= f_ab onto f preloaded with gravity), then one loop
+/// that kicks (Eq. 32), drifts (Eq. 33) and resets f to the gravity of the next step.
+template <int Dim>
+struct PlainStep {
+  std::vector<Index> a, b;
+  std::vector<double> rest, x, v, f, gravity, inverse_mass;
+  double ks = 0.0, kd = 0.0, dt = 0.0;
+
+  PlainStep(const benchmarks::GravityLatticeModel<Dim>& m, double step) : dt(step) {
+    const SpringList& list = m.forces.template get<SpringForce>().springs;
+    for (Index i = 0; i < list.particle_count(); ++i) {
+      for (Index k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {
+        a.push_back(i);
+        b.push_back(list.other[k]);
+        rest.push_back(list.rest_length[k]);
+        ks = list.ks[k];
+        kd = list.kd[k];
+      }
+    }
+    const auto& s = m.system;
+    x.assign(s.x.data(), s.x.data() + s.x.size());
+    v.assign(s.v.data(), s.v.data() + s.v.size());
+    gravity.assign(s.f.size(), 0.0);
+    for (Index i = 0; i < s.size(); ++i) gravity[i * Dim + 1] = -m.forces.template get<Gravity>().g * s.mass[i];
+    f = gravity;
+    inverse_mass.assign(s.inverse_mass.data(), s.inverse_mass.data() + s.size());
+  }
+
+  void step() {
+    const auto springs = static_cast<Index>(a.size());
+    for (Index k = 0; k < springs; ++k) {
+      const Index i = a[k] * Dim, j = b[k] * Dim;
+      double r[Dim], length2 = 0.0, rate = 0.0;
+      for (int d = 0; d < Dim; ++d) {
+        r[d] = x[i + d] - x[j + d];
+        length2 += r[d] * r[d];
+        rate += r[d] * (v[i + d] - v[j + d]);
+      }
+      const double length = std::sqrt(length2);
+      const double c = -(ks * (length - rest[k]) + kd * rate / length) / length;
+      for (int d = 0; d < Dim; ++d) {
+        f[i + d] += c * r[d];
+        f[j + d] -= c * r[d];
+      }
+    }
+    const auto n = static_cast<Index>(inverse_mass.size());
+    for (Index p = 0; p < n; ++p) {
+      for (int d = 0; d < Dim; ++d) {
+        v[p * Dim + d] += dt * inverse_mass[p] * f[p * Dim + d];
+        x[p * Dim + d] += dt * v[p * Dim + d];
+        f[p * Dim + d] = gravity[p * Dim + d];
+      }
+    }
+  }
+};
+
+/// Bytes one call moves to and from memory at the least, for n particles in Dim dimensions
+/// (the springs' few distinct parameters and hole lists stay in cache): the force reads x and v
+/// and reads and writes f; the fused step reads x, v, f, 1/m and m, writes x, v and f.
+double force_bytes(int dim, double n) { return 4.0 * 8.0 * dim * n; }
+double step_bytes(int dim, double n) { return (6.0 * 8.0 * dim + 16.0) * n; }
+
+struct Limits {
+  double bandwidth[2];   ///< triad bytes/s on 1 and 2 threads
+  double sqrt_divide;    ///< ns per spring on one core
+};
+
+std::string shape_name(const long* counts, int dim) {
+  std::string s;
+  for (int d = 0; d < dim; ++d) s += (d ? "x" : "") + std::to_string(counts[d]);
+  return s;
+}
+
+/// Times the force, the library's step and (on one thread) the plain loop for one lattice; on
+/// two threads also the step with the thread count SpringForce chooses by size ("auto:N", N the
+/// threads it took).
+template <int Dim>
+void measure(const std::array<long, Dim>& counts, const Limits& limits, double seconds, std::ofstream& csv) {
+  const std::string name = shape_name(counts.data(), Dim);
+  for (int threads : {1, 2}) {
+    auto model = benchmarks::perturbed_lattice<Dim>(counts, 0.1, 1.0);
+    auto& spring_force = model.forces.template get<SpringForce>();
+    spring_force.threads = threads;
+    spring_force.springs_per_thread = 0;  // the requested count at every size: the cross-over is measured here
+    const double n = static_cast<double>(model.system.size());
+    const double s = static_cast<double>(spring_force.springs.size());
+    const double dt = 1e-3;
+    LeapFrog leapfrog;
+    leapfrog.start(model, dt);
+    Matrix<Dim> f = model.system.f;
+    PlainStep<Dim> plain(model, dt);
+    struct Case {
+      const char* kernel;
+      Timing timing;
+      double bytes;
+    };
+    std::vector<Case> cases = {
+        {"force", time_calls([&] { spring_force.accumulate(model.system, f); }, seconds), force_bytes(Dim, n)},
+        {"step", time_calls([&] { leapfrog.step(model, dt); }, seconds), step_bytes(Dim, n)},
+    };
+    if (threads == 1) cases.push_back({"plain", time_calls([&] { plain.step(); }, seconds), step_bytes(Dim, n)});
+    if (threads == 2) {  // the default choice: 2 threads only from 2 x springs_per_thread springs
+      spring_force.springs_per_thread = SpringForce{}.springs_per_thread;
+      cases.push_back({spring_force.active_threads() > 1 ? "auto:2" : "auto:1",
+                       time_calls([&] { leapfrog.step(model, dt); }, seconds), step_bytes(Dim, n)});
+    }
+    const double plain_median = threads == 1 ? cases.back().timing.median : 0.0;
+    for (const Case& c : cases) {
+      const double memory_bound = limits.bandwidth[threads - 1] / c.bytes * s;
+      const double compute_bound = threads / (limits.sqrt_divide * 1e-9);
+      const double bound = std::min(memory_bound, compute_bound);
+      const double best = s / (c.timing.best * 1e-9), median = s / (c.timing.median * 1e-9);
+      std::printf("%-13s %9.0f %9.0f %3d %-6s %13.1f %13.1f %11.1f %11.1f %6.0f%%", name.c_str(), n, s, threads,
+                  c.kernel, c.timing.best, c.timing.median, best * 1e-6, bound * 1e-6, 100.0 * best / bound);
+      if (plain_median > 0.0) std::printf(" %8.2f", plain_median / c.timing.median);
+      std::printf("\n");
+      if (csv) {
+        csv << Dim << ',' << name << ',' << n << ',' << s << ',' << threads << ',' << c.kernel << ',' << c.timing.best
+            << ',' << c.timing.median << ',' << best << ',' << median << ',' << c.bytes << ','
+            << limits.bandwidth[threads - 1] << ',' << memory_bound << ',' << compute_bound << ',' << plain_median
+            << '\n';
+      }
+    }
+  }
+}
 
 }  // namespace
 
@@ -130,53 +268,30 @@ int main(int argc, char** argv) {
 
   // Arrays of 3 x 512 MiB, far beyond any cache this machine reports, unless the run is small.
   const std::size_t triad_n = max_side >= 1000 ? (std::size_t{1} << 26) : (std::size_t{1} << 22);
-  const double bandwidth[2] = {triad_bandwidth(triad_n, 1), triad_bandwidth(triad_n, 2)};
-  std::printf("STREAM triad (%zu doubles per array): %.1f GB/s on 1 thread, %.1f GB/s on 2 threads\n\n", triad_n,
-              bandwidth[0] * 1e-9, bandwidth[1] * 1e-9);
+  Limits limits{{triad_bandwidth(triad_n, 1), triad_bandwidth(triad_n, 2)}, sqrt_divide_ns()};
+  std::printf("STREAM triad (%zu doubles per array): %.1f GB/s on 1 thread, %.1f GB/s on 2 threads\n", triad_n,
+              limits.bandwidth[0] * 1e-9, limits.bandwidth[1] * 1e-9);
+  std::printf("square root + divide (packed, in L1): %.2f ns per spring per core\n", limits.sqrt_divide);
+  std::printf("bound: the lower of the memory bound (bytes per call / triad) and the sqrt/divide bound;\n"
+              "plain/x: the plain loop's median time over this row's (> 1: the library is faster)\n\n");
 
   std::ofstream csv;
   if (!csv_path.empty()) {
     csv.open(csv_path);
-    csv << "cols,rows,particles,springs,threads,kernel,ns_per_call_best,ns_per_call_median,"
+    csv << "dim,lattice,particles,springs,threads,kernel,ns_per_call_best,ns_per_call_median,"
            "spring_updates_per_s_best,spring_updates_per_s_median,bytes_per_call,triad_bytes_per_s,"
-           "bandwidth_bound_updates_per_s\n";
+           "memory_bound_updates_per_s,sqrt_divide_bound_updates_per_s,plain_ns_per_step_median\n";
   }
-  std::printf("%-11s %9s %9s %3s %-6s %14s %14s %12s %12s %12s\n", "lattice", "particles", "springs", "thr",
-              "kernel", "ns/call best", "ns/call med", "M upd/s best", "M upd/s med", "M upd/s bound");
+  std::printf("%-13s %9s %9s %3s %-6s %13s %13s %11s %11s %7s %8s\n", "lattice", "particles", "springs", "thr",
+              "kernel", "ns/call best", "ns/call med", "Mupd/s best", "Mupd/s bnd", "of bnd", "plain/x");
 
-  const long shapes[][2] = {{8, 4}, {32, 32}, {100, 100}, {316, 316}, {1000, 1000}};
-  for (const auto& shape : shapes) {
-    if (shape[0] > max_side) continue;
-    for (int threads : {1, 2}) {
-      LatticeModel model = make_model(shape[0], shape[1], threads);
-      const double n = static_cast<double>(model.system.size());
-      const double s = static_cast<double>(model.forces.get<SpringForce>().springs.size());
-      const double dt = 1e-3;
-      LeapFrog leapfrog;
-      leapfrog.start(model, dt);
-      Matrix<2> f = model.system.f;
-      const auto& spring_force = model.forces.get<SpringForce>();
-      struct Case {
-        const char* kernel;
-        Timing timing;
-        double bytes;
-      };
-      const Case cases[] = {
-          {"force", time_calls([&] { spring_force.accumulate(model.system, f); }, seconds), force_bytes(n, s)},
-          {"step", time_calls([&] { leapfrog.step(model, dt); }, seconds), step_bytes(n, s)},
-      };
-      for (const Case& c : cases) {
-        const double bound = bandwidth[threads - 1] / c.bytes * s;
-        const double best = s / (c.timing.best * 1e-9), median = s / (c.timing.median * 1e-9);
-        std::printf("%4ldx%-6ld %9.0f %9.0f %3d %-6s %14.1f %14.1f %12.1f %12.1f %12.1f\n", shape[0], shape[1], n, s,
-                    threads, c.kernel, c.timing.best, c.timing.median, best * 1e-6, median * 1e-6, bound * 1e-6);
-        if (csv) {
-          csv << shape[0] << ',' << shape[1] << ',' << n << ',' << s << ',' << threads << ',' << c.kernel << ','
-              << c.timing.best << ',' << c.timing.median << ',' << best << ',' << median << ',' << c.bytes << ','
-              << bandwidth[threads - 1] << ',' << bound << '\n';
-        }
-      }
-    }
+  for (const auto& shape : {std::array<long, 2>{8, 4}, std::array<long, 2>{32, 32}, std::array<long, 2>{100, 100},
+                            std::array<long, 2>{316, 316}, std::array<long, 2>{1000, 1000}}) {
+    if (shape[0] <= max_side) measure<2>(shape, limits, seconds, csv);
+  }
+  for (const auto& shape : {std::array<long, 3>{8, 4, 4}, std::array<long, 3>{22, 22, 22},
+                            std::array<long, 3>{100, 100, 100}}) {
+    if (shape[0] == 8 || shape[0] * 10 <= max_side) measure<3>(shape, limits, seconds, csv);
   }
   return 0;
 }
