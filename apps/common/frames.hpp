@@ -14,15 +14,21 @@
 #include <springs/render/frame_clock.hpp>
 #include <springs/render/frame_sink.hpp>
 #include <springs/render/renderer.hpp>
+#include <springs/render/video_sink.hpp>
 #endif
 
 #include <cstdio>
+#include <cstdlib>
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <unistd.h>
 
 namespace springs::app {
 
@@ -34,6 +40,7 @@ struct FrameOptions {
   std::string size = "1280x720";  ///< frame size WxH [pixels]
   long supersample = 1;           ///< supersampling per axis (1 = off; 2D edges are smoothed anyway)
   int width = 1280, height = 720; ///< parsed from size
+  std::string video;              ///< --video FILE.mp4: frames piped to ffmpeg instead of PNG files
 };
 
 inline void add_frame_options(Parameters& p, FrameOptions& f) {
@@ -42,6 +49,21 @@ inline void add_frame_options(Parameters& p, FrameOptions& f) {
   p.add("playback-speed", f.speed, "simulation time shown per second of video", "time/s", Range::positive(1e6));
   p.add_text("size", f.size, "frame size WxH in pixels, each even and in [16, 7680]");
   p.add("supersample", f.supersample, "anti-aliasing factor per axis (1 = off)", "1", Range::closed(1, 4));
+  p.add_text("video", f.video, "write the frames as one H.264 video FILE.mp4 through ffmpeg instead of PNG files");
+}
+
+/// Whether `program` is an executable file in a directory of PATH.
+inline bool on_path(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "";
+  for (std::size_t begin = 0; begin <= dirs.size();) {
+    const std::size_t end = std::min(dirs.find(':', begin), dirs.size());
+    const std::filesystem::path candidate = std::filesystem::path(dirs.substr(begin, end - begin)) / program;
+    std::error_code ec;
+    if (end > begin && std::filesystem::is_regular_file(candidate, ec) && access(candidate.c_str(), X_OK) == 0) return true;
+    begin = end + 1;
+  }
+  return false;
 }
 
 /// Checks the frame options (before any output is written): the size, and that this build can
@@ -55,6 +77,17 @@ inline void validate_frame_options(FrameOptions& f) {
   }
   f.width = w;
   f.height = h;
+  if (!f.video.empty()) {
+    const std::filesystem::path video(f.video);
+    if (video.extension() != ".mp4" || video.stem().empty()) {
+      throw UsageError("option --video: value '" + f.video + "' is not allowed (allowed: a file name ending in .mp4)");
+    }
+    if (!on_path("ffmpeg")) {
+      throw UsageError("option --video: ffmpeg was not found on PATH (install it with tools/install-deps.sh, or "
+                       "write PNG frames with --frames)");
+    }
+    f.enabled = true;
+  }
 #if !SPRINGS_HAVE_RENDER
   if (f.enabled) {
     throw UsageError("option --frames: this build has no rendering (OSMesa and libpng were not found when it was "
@@ -86,14 +119,20 @@ struct CameraPlan2D {
 #if SPRINGS_HAVE_RENDER
 
 /// Draws frames at the FrameClock's times and writes them through a FrameSink (PNG encoding on
-/// its worker thread, so the simulation thread only draws).
+/// its worker thread, so the simulation thread only draws), or with --video through a VideoSink
+/// (raw frames piped to ffmpeg; no frame folder).
 class FrameRecorder {
  public:
   FrameRecorder(const FrameOptions& options, const std::filesystem::path& directory, const CameraPlan2D& plan)
       : renderer_(settings(options)),
         clock_(options.fps, options.speed),
-        sink_(make_directory(directory)),
-        plan_(plan) {}
+        plan_(plan) {
+    if (options.video.empty()) {
+      sink_.emplace(make_directory(directory));
+    } else {
+      video_.emplace(options.video, options.width, options.height, options.fps);
+    }
+  }
 
   /// Draws and queues the frames due at simulation time t [time] (none, one, or several copies
   /// of one image when a step spans several frame times).
@@ -122,16 +161,40 @@ class FrameRecorder {
     renderer_.draw_particles(*view.x, radius, render::colours::particle);
     const render::Image& image = renderer_.end_frame();
     const double draw_ms = renderer_.last_frame_milliseconds();
-    for (long long k = 0; k < due; ++k) sink_.push(image, k == 0 ? draw_ms : 0.0);
+    draw_milliseconds_ += draw_ms;
+    for (long long k = 0; k < due; ++k) {
+      if (video_) {
+        const auto t0 = std::chrono::steady_clock::now();
+        video_->push(image);
+        wait_milliseconds_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      } else {
+        sink_->push(image, k == 0 ? draw_ms : 0.0);
+      }
+    }
   }
 
   /// Waits for the encoder and returns the timings for summary.json; `run_seconds` is the wall
   /// time of the whole run, to report the share that drawing and waiting for the encoder took.
   io::Json finish(double run_seconds) {
-    sink_.finish();
-    const auto t = sink_.timings();
     io::Json j = io::Json::object();
-    j["directory"] = sink_.directory();
+    if (video_) {
+      const auto t0 = std::chrono::steady_clock::now();
+      video_->finish();
+      wait_milliseconds_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      const auto frames = video_->frames();
+      j["video"] = video_->path().string();
+      j["frames"] = static_cast<long>(frames);
+      j["fps"] = clock_.fps();
+      j["speed"] = clock_.speed();
+      j["draw_ms_per_frame"] = frames > 0 ? draw_milliseconds_ / static_cast<double>(frames) : 0.0;
+      j["pipe_ms_per_frame"] = frames > 0 ? wait_milliseconds_ / static_cast<double>(frames) : 0.0;
+      j["share_of_run_on_simulation_thread"] =
+          run_seconds > 0.0 ? (draw_milliseconds_ + wait_milliseconds_) / (1000.0 * run_seconds) : 0.0;
+      return j;
+    }
+    sink_->finish();
+    const auto t = sink_->timings();
+    j["directory"] = sink_->directory();
     j["frames"] = static_cast<long>(t.frames);
     j["fps"] = clock_.fps();
     j["speed"] = clock_.speed();
@@ -180,7 +243,9 @@ class FrameRecorder {
 
   render::Renderer<2> renderer_;
   render::FrameClock clock_;
-  render::FrameSink sink_;
+  std::optional<render::FrameSink> sink_;    ///< PNG frames, or
+  std::optional<render::VideoSink> video_;   ///< --video
+  double draw_milliseconds_ = 0.0, wait_milliseconds_ = 0.0;  ///< --video: drawing, and writing to ffmpeg
   CameraPlan2D plan_;
   render::Camera2D camera_;
   bool seen_ = false;

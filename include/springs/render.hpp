@@ -11,3 +11,4 @@
 #include <springs/render/osmesa_context.hpp>
 #include <springs/render/png_writer.hpp>
 #include <springs/render/renderer.hpp>
+#include <springs/render/video_sink.hpp>

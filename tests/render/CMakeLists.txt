@@ -13,3 +13,12 @@ add_test(NAME render.make_video
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_video.sh ${springs_make_video}
                  ${CMAKE_CURRENT_BINARY_DIR}/video_test)
 set_tests_properties(render.make_video PROPERTIES SKIP_RETURN_CODE 77)
+
+# ---- --video (apps/common/frames.hpp) ----
+# ex3_micro --video end to end; exits 77 (skipped) when ffmpeg or ffprobe is missing.
+if(TARGET ex3_micro)
+  add_test(NAME render.video_option
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_video_option.sh $<TARGET_FILE:ex3_micro>
+                   ${CMAKE_CURRENT_BINARY_DIR}/video_option_test)
+  set_tests_properties(render.video_option PROPERTIES SKIP_RETURN_CODE 77)
+endif()
