@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -41,9 +42,18 @@ using Clock = std::chrono::steady_clock;
 constexpr int repetitions = 7;
 
 struct Timing {
-  double best = 0.0;    ///< fastest repetition [ns per call]
-  double median = 0.0;  ///< median repetition [ns per call]
+  double best = 0.0;        ///< fastest repetition [ns per call]
+  double median = 0.0;      ///< median repetition [ns per call]
+  double cpu_best = 0.0;    ///< fastest repetition in process CPU time [ns per call]
 };
+
+/// Process CPU time [ns]: on a shared machine one thread's CPU time does not count the time
+/// the scheduler gave to others, so single-thread comparisons hold up better than in wall time.
+double cpu_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return 1e9 * static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec);
+}
 
 /// Calls fn() in batches: calibrates a batch to last seconds/repetitions, then times
 /// `repetitions` batches.
@@ -61,13 +71,16 @@ Timing time_calls(Fn&& fn, double seconds) {
     batch *= 4;
   }
   std::vector<double> ns;
+  double cpu_best = 1e300;
   for (int r = 0; r < repetitions; ++r) {
+    const double c0 = cpu_ns();
     const auto t0 = Clock::now();
     for (long i = 0; i < batch; ++i) fn();
     ns.push_back(std::chrono::duration<double, std::nano>(Clock::now() - t0).count() / static_cast<double>(batch));
+    cpu_best = std::min(cpu_best, (cpu_ns() - c0) / static_cast<double>(batch));
   }
   std::sort(ns.begin(), ns.end());
-  return {ns.front(), ns[ns.size() / 2]};
+  return {ns.front(), ns[ns.size() / 2], cpu_best};
 }
 
 /// STREAM triad a = b + s c over arrays of `n` doubles on `threads` threads: best of 5 [bytes/s],
@@ -226,7 +239,8 @@ void measure(const std::array<long, Dim>& counts, const Limits& limits, double s
       cases.push_back({spring_force.active_threads() > 1 ? "auto:2" : "auto:1",
                        time_calls([&] { leapfrog.step(model, dt); }, seconds), step_bytes(Dim, n)});
     }
-    const double plain_median = threads == 1 ? cases.back().timing.median : 0.0;
+    const double plain_median = threads == 1 ? cases[2].timing.median : 0.0;
+    const double plain_cpu = threads == 1 ? cases[2].timing.cpu_best : 0.0;
     for (const Case& c : cases) {
       const double memory_bound = limits.bandwidth[threads - 1] / c.bytes * s;
       const double compute_bound = threads / (limits.sqrt_divide * 1e-9);
@@ -234,13 +248,16 @@ void measure(const std::array<long, Dim>& counts, const Limits& limits, double s
       const double best = s / (c.timing.best * 1e-9), median = s / (c.timing.median * 1e-9);
       std::printf("%-13s %9.0f %9.0f %3d %-6s %13.1f %13.1f %11.1f %11.1f %6.0f%%", name.c_str(), n, s, threads,
                   c.kernel, c.timing.best, c.timing.median, best * 1e-6, bound * 1e-6, 100.0 * best / bound);
-      if (plain_median > 0.0) std::printf(" %8.2f", plain_median / c.timing.median);
+      if (plain_median > 0.0) {
+        std::printf(" %8.2f %13.1f %8.2f", plain_median / c.timing.median, c.timing.cpu_best,
+                    plain_cpu / c.timing.cpu_best);
+      }
       std::printf("\n");
       if (csv) {
         csv << Dim << ',' << name << ',' << n << ',' << s << ',' << threads << ',' << c.kernel << ',' << c.timing.best
             << ',' << c.timing.median << ',' << best << ',' << median << ',' << c.bytes << ','
             << limits.bandwidth[threads - 1] << ',' << memory_bound << ',' << compute_bound << ',' << plain_median
-            << '\n';
+            << ',' << c.timing.cpu_best << ',' << plain_cpu << '\n';
       }
     }
   }
@@ -273,17 +290,20 @@ int main(int argc, char** argv) {
               limits.bandwidth[0] * 1e-9, limits.bandwidth[1] * 1e-9);
   std::printf("square root + divide (packed, in L1): %.2f ns per spring per core\n", limits.sqrt_divide);
   std::printf("bound: the lower of the memory bound (bytes per call / triad) and the sqrt/divide bound;\n"
-              "plain/x: the plain loop's median time over this row's (> 1: the library is faster)\n\n");
+              "plain/x: the plain loop's median time over this row's (> 1: the library is faster);\n"
+              "cpu: process CPU time per call, best repetition (one thread: robust against a busy machine)\n\n");
 
   std::ofstream csv;
   if (!csv_path.empty()) {
     csv.open(csv_path);
     csv << "dim,lattice,particles,springs,threads,kernel,ns_per_call_best,ns_per_call_median,"
            "spring_updates_per_s_best,spring_updates_per_s_median,bytes_per_call,triad_bytes_per_s,"
-           "memory_bound_updates_per_s,sqrt_divide_bound_updates_per_s,plain_ns_per_step_median\n";
+           "memory_bound_updates_per_s,sqrt_divide_bound_updates_per_s,plain_ns_per_step_median,cpu_ns_per_call_best,"
+           "plain_cpu_ns_per_step_best\n";
   }
-  std::printf("%-13s %9s %9s %3s %-6s %13s %13s %11s %11s %7s %8s\n", "lattice", "particles", "springs", "thr",
-              "kernel", "ns/call best", "ns/call med", "Mupd/s best", "Mupd/s bnd", "of bnd", "plain/x");
+  std::printf("%-13s %9s %9s %3s %-6s %13s %13s %11s %11s %7s %8s %13s %8s\n", "lattice", "particles", "springs",
+              "thr", "kernel", "ns/call best", "ns/call med", "Mupd/s best", "Mupd/s bnd", "of bnd", "plain/x",
+              "cpu ns best", "cpu p/x");
 
   for (const auto& shape : {std::array<long, 2>{8, 4}, std::array<long, 2>{32, 32}, std::array<long, 2>{100, 100},
                             std::array<long, 2>{316, 316}, std::array<long, 2>{1000, 1000}}) {

@@ -180,7 +180,7 @@ class FrameRecorder {
     if (video_) {
       const auto t0 = std::chrono::steady_clock::now();
       video_->finish();
-      wait_milliseconds_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      const double finish_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       const auto frames = video_->frames();
       j["video"] = video_->path().string();
       j["frames"] = static_cast<long>(frames);
@@ -188,6 +188,7 @@ class FrameRecorder {
       j["speed"] = clock_.speed();
       j["draw_ms_per_frame"] = frames > 0 ? draw_milliseconds_ / static_cast<double>(frames) : 0.0;
       j["pipe_ms_per_frame"] = frames > 0 ? wait_milliseconds_ / static_cast<double>(frames) : 0.0;
+      j["finish_ms"] = finish_ms;  // ffmpeg encoding the frames still buffered after the run
       j["share_of_run_on_simulation_thread"] =
           run_seconds > 0.0 ? (draw_milliseconds_ + wait_milliseconds_) / (1000.0 * run_seconds) : 0.0;
       return j;

@@ -31,7 +31,8 @@ namespace springs::render {
 /// shows as a failed write (EPIPE) instead of killing the program.
 class VideoSink {
  public:
-  /// H.264 (libx264, yuv420p so common players read it) at `fps` frames per second.
+  /// H.264 (libx264, preset ultrafast: the pipe waits for the encoder, so its speed is the
+  /// frame rate; yuv420p so common players read it) at `fps` frames per second.
   VideoSink(const std::filesystem::path& path, int width, int height, double fps)
       : path_(path), partial_(path.string() + ".partial"), width_(width), height_(height) {
     int fds[2];
@@ -45,7 +46,7 @@ class VideoSink {
     const std::string rate = std::to_string(fps);
     std::vector<std::string> args = {"ffmpeg", "-nostdin", "-hide_banner", "-loglevel", "error", "-y",
                                      "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", size, "-r", rate, "-i", "pipe:0",
-                                     "-c:v", "libx264", "-preset", "veryfast", "-pix_fmt", "yuv420p",
+                                     "-c:v", "libx264", "-preset", "ultrafast", "-pix_fmt", "yuv420p",
                                      "-f", "mp4", partial_.string()};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
