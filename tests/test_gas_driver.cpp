@@ -1,0 +1,155 @@
+// The event-driven hard-sphere driver over many events: conservation, no overlaps, exact event
+// order against a brute-force search, determinism.
+#include <springs/event_driven/hard_sphere_gas.hpp>
+#include <springs/experiments/gas.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+using namespace springs;
+using namespace springs::event_driven;
+using Catch::Matchers::WithinRel;
+
+namespace {
+
+/// N unit-mass spheres in a static cube of side 1, at packing fraction eta of the box their
+/// centres reach (side 1 - 2r), placed and given velocities by the gas experiment's
+/// initial_state (k T = m = 1 here: unit thermal speed).
+template <int Dim>
+HardSphereGas<Dim> gas_at(long n, double eta, std::uint64_t seed) {
+  experiments::GasDefinition g;
+  g.particles = n;
+  g.mass = 1.0;
+  g.temperature = 1.0 / experiments::boltzmann;
+  // Solve n v_sphere(r) = eta (1 - 2r)^Dim by fixed-point iteration (contracting for these eta).
+  g.radius = 0.0;
+  for (int k = 0; k < 100; ++k) {
+    g.radius = std::pow(eta * std::pow(1.0 - 2.0 * g.radius, Dim) / (static_cast<double>(n) * experiments::sphere_volume<Dim>(1.0)), 1.0 / Dim);
+  }
+  g.seed = seed;
+  return HardSphereGas<Dim>(experiments::initial_state<Dim>(g, 1.0 - 2.0 * g.radius), g.radius,
+                            Box<Dim>::cube(1.0));
+}
+
+template <int Dim>
+double smallest_gap(const HardSphereGas<Dim>& gas) {
+  Matrix<Dim> x;
+  gas.positions(x);
+  double gap = 1e300;
+  for (Index i = 0; i < x.rows(); ++i) {
+    for (Index j = 0; j < i; ++j) gap = std::min(gap, (x.row(i) - x.row(j)).norm() - 2.0 * gas.radius());
+  }
+  return gap;
+}
+
+/// The next pair or wall contact by looking at every pair and every wall (O(N^2)).
+template <int Dim>
+Event brute_force_next(const HardSphereGas<Dim>& gas) {
+  Event best{never, EventKind::none, -1, -1};
+  const auto& s = gas.system();
+  const double r = gas.radius();
+  for (std::int32_t i = 0; i < gas.size(); ++i) {
+    const Vector<Dim> x = gas.position(i), v = s.v.row(i);
+    for (int d = 0; d < Dim; ++d) {
+      const double lo = plane_contact_time(x[d] - (gas.box().lower_at(d, gas.time()) + r), gas.box().lower_velocity[d] - v[d]);
+      const double hi = plane_contact_time(gas.box().upper_at(d, gas.time()) - r - x[d], v[d] - gas.box().upper_velocity[d]);
+      if (lo < best.time - gas.time()) best = Event{gas.time() + lo, EventKind::wall, i, 2 * d};
+      if (hi < best.time - gas.time()) best = Event{gas.time() + hi, EventKind::wall, i, 2 * d + 1};
+    }
+    for (std::int32_t j = 0; j < i; ++j) {
+      const double t = pair_contact_time<Dim>(x - gas.position(j), v - Vector<Dim>(s.v.row(j)), 2.0 * r);
+      if (gas.time() + t < best.time) best = Event{gas.time() + t, EventKind::pair, i, j};
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+TEST_CASE("kinetic energy is conserved to 1e-12 over 1e5 collisions", "[gas]") {
+  auto gas = gas_at<3>(100, 0.1, 3);
+  const double e0 = gas.kinetic_energy();
+  while (gas.tally().pair_collisions + gas.tally().wall_collisions < 100000) gas.next_collision();
+  // Each collision rounds the velocities at a relative 1e-16; over 1e5 collisions the errors add
+  // up like a random walk to about 3e-14, and to 1e-11 at worst if they all had the same sign.
+  CHECK_THAT(gas.kinetic_energy(), WithinRel(e0, 1e-12));
+  CHECK(gas.tally().pair_collisions > 50000);
+}
+
+TEST_CASE("no two spheres overlap by more than round-off over 1e6 events at packing fraction 0.3", "[gas]") {
+  auto gas = gas_at<3>(64, 0.3, 5);
+  const double sigma = 2.0 * gas.radius();
+  double worst_contact = 0.0, worst_gap = 0.0;
+  for (long k = 0; k < 1000000; ++k) {
+    const Event e = gas.process_next();
+    if (e.kind == EventKind::pair) {
+      worst_contact = std::max(worst_contact, std::abs((gas.position(e.particle) - gas.position(e.other)).norm() - sigma));
+    }
+    if (k % 50000 == 0) worst_gap = std::min(worst_gap, smallest_gap(gas));
+  }
+  worst_gap = std::min(worst_gap, smallest_gap(gas));
+  // Round-off: a position at time t is x_i + v_i (t - t_i), and t - t_i carries the rounding of
+  // the absolute time t, eps t; so positions, and contact distances, are exact to about
+  // eps (1 + t v_max) (eps = 2.2e-16, v_max about 4 thermal speeds). Allow 16 times that: a missed
+  // collision would overlap by a fair part of sigma = 0.21.
+  double v_max = 0.0;
+  for (Index i = 0; i < gas.system().size(); ++i) v_max = std::max(v_max, gas.system().v.row(i).norm());
+  const double round_off = 16.0 * std::numeric_limits<double>::epsilon() * (1.0 + gas.time() * v_max);
+  INFO("worst contact error " << worst_contact << ", smallest gap " << worst_gap << ", round-off " << round_off);
+  CHECK(worst_contact < round_off);
+  CHECK(worst_gap > -round_off);
+  CHECK(round_off < 1e-9 * sigma);
+  CHECK(gas.tally().pair_collisions > 200000);
+}
+
+TEST_CASE("event order is exact: the driver's collisions match a brute-force all-pairs search", "[gas]") {
+  auto run = [](auto gas) {
+    long matched = 0;
+    for (int k = 0; k < 3000; ++k) {
+      gas.synchronize();
+      const Event expected = brute_force_next(gas);
+      const Event got = gas.next_collision();
+      REQUIRE(got.kind == expected.kind);
+      const bool same = got.kind == EventKind::wall
+                            ? got.particle == expected.particle && got.other == expected.other
+                            : std::minmax(got.particle, got.other) == std::minmax(expected.particle, expected.other);
+      REQUIRE(same);
+      // Both solve the same quadratic from positions that differ by round-off only (the driver's
+      // are at each particle's own update time): times of order 10 agree to 1e-12.
+      REQUIRE(std::abs(got.time - expected.time) < 1e-12 * std::max(1.0, expected.time));
+      ++matched;
+    }
+    return matched;
+  };
+  CHECK(run(gas_at<3>(8, 0.2, 7)) == 3000);
+  CHECK(run(gas_at<2>(9, 0.3, 8)) == 3000);  // hard discs, same driver
+}
+
+TEST_CASE("the same seed gives the same trajectory, bit for bit; walls at u = 0 change nothing", "[gas]") {
+  auto a = gas_at<3>(50, 0.05, 11), b = gas_at<3>(50, 0.05, 11);
+  a.advance_to(20.0);
+  b.advance_to(20.0);
+  Matrix3 xa, xb;
+  a.positions(xa);
+  b.positions(xb);
+  CHECK(xa == xb);
+  CHECK(a.system().v == b.system().v);
+  CHECK(a.tally().events() == b.tally().events());
+  // A box whose walls "move" at 0 is the static box.
+  auto c = gas_at<3>(50, 0.05, 11);
+  HardSphereGas<3> moving(c.system(), c.radius(), Box<3>::shrinking_cube(1.0, 0.0));
+  moving.advance_to(20.0);
+  Matrix3 xm;
+  moving.positions(xm);
+  CHECK(xm == xa);
+  for (double w : moving.tally().wall_work) CHECK(w == 0.0);
+  // Another seed, another trajectory.
+  auto d = gas_at<3>(50, 0.05, 12);
+  d.advance_to(20.0);
+  Matrix3 xd;
+  d.positions(xd);
+  CHECK(xd != xa);
+}
