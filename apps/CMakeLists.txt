@@ -20,3 +20,9 @@ endforeach()
 # The ex3 sweep runs its surfaces on std::thread workers.
 find_package(Threads REQUIRED)
 target_link_libraries(ex3_micro PRIVATE Threads::Threads)
+
+# Bonus exercise 3: the event-driven hard-sphere gas.
+add_executable(bonus3_gas bonus3_gas.cpp)
+target_link_libraries(bonus3_gas PRIVATE springs_app_support)
+target_compile_options(bonus3_gas PRIVATE -Wall -Wextra)
+install(TARGETS bonus3_gas RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

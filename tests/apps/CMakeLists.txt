@@ -146,3 +146,43 @@ else()
   springs_app_test(NAME frames.unavailable APP ex2_spring ARGS --part a --frames EXPECT_CODE 2
     STDERR_REGEX "this build has no rendering" NO_OUTPUT)
 endif()
+
+# ---- bonus3_gas -----------------------------------------------------------------------------------
+# (a) The wall pressure over its block error must match the hard-sphere law with the walls' cut of
+# the pair term (exact to ~1e-4 at eta = 0.0067, see tests/test_gas_experiment.cpp) within 4
+# standard errors plus 1e-4; the ideal law NkT/V lies 2.4 % (> 100 errors) below it. Collisions
+# are elastic: E_k changes by round-off only.
+springs_app_test(NAME bonus3.part_a APP bonus3_gas ARGS --scenario ${S}/bonus3_a.toml
+  CHECKS "s['status'] == 'completed'" "s['parameters']['seed'] == '1'"
+         "abs(s['results']['a']['pressure_wall_Pa']['mean'] - s['results']['a']['pressure_finite_box_Pa']) < 4 * s['results']['a']['pressure_wall_Pa']['standard_error'] + 1e-4 * s['results']['a']['pressure_ideal_Pa']"
+         "s['results']['a']['ratio_wall_to_ideal'] > 1.02"
+         "s['results']['a']['kinetic_energy_max_relative_change'] < 1e-12"
+         "abs(s['results']['centre_side_m'] - 1.25912e-08) < 1e-12")
+# (b) Slow walls (u = 10 m/s, 0.03 of the thermal speed) follow the hard-sphere adiabat to 2 %; the
+# sweep's fastest walls heat more; the energy gained is the walls' work.
+springs_app_test(NAME bonus3.part_b APP bonus3_gas ARGS --part b --wall-speed 10 --samples 20 --sweep-speeds 10,300
+  CHECKS "abs(s['results']['b']['ratio'] / s['results']['b']['ratio_adiabat_hard_spheres'] - 1) < 0.02"
+         "abs(s['results']['b']['ratio_adiabat_ideal'] - 16) < 1e-9"
+         "s['results']['b']['energy_balance_error'] < 1e-12"
+         "s['results']['b_sweep'][1]['ratio'] > 1.2 * s['results']['b_sweep'][0]['ratio']")
+springs_app_test(NAME bonus3.scenario_b APP bonus3_gas ARGS --scenario ${S}/bonus3_b.toml --sweep-speeds 100 --wall-speed 30
+  CHECKS "s['parameter_sources']['wall_speed'] == 'command line'" "s['parameter_sources']['volume_factor'] == 'scenario'"
+         "s['results']['b']['ratio'] > 15")
+springs_app_test(NAME bonus3.text_velocities APP bonus3_gas ARGS --part a --velocities text --exact-temperature --max-blocks 20
+  CHECKS "abs(s['results']['a']['temperature_K'] - 293) < 1e-9")
+springs_app_test(NAME bonus3.bad_radius APP bonus3_gas ARGS --radius -1 EXPECT_CODE 2
+  STDERR_REGEX "option --radius: value -1 is not allowed .allowed: .0, 0.001..\n" NO_OUTPUT)
+springs_app_test(NAME bonus3.bad_particles APP bonus3_gas ARGS --particles 0 EXPECT_CODE 2
+  STDERR_REGEX "option --particles: value 0 is not allowed" NO_OUTPUT)
+springs_app_test(NAME bonus3.too_dense APP bonus3_gas ARGS --pressure 1e10 EXPECT_CODE 2
+  STDERR_REGEX "too high to place the spheres: at most 0.409" NO_OUTPUT)
+springs_app_test(NAME bonus3.bad_wall_speed APP bonus3_gas ARGS --wall-speed 0 EXPECT_CODE 2
+  STDERR_REGEX "option --wall-speed: value 0 is not allowed" NO_OUTPUT)
+springs_app_test(NAME bonus3.bad_sweep APP bonus3_gas ARGS --sweep-speeds 1,fast EXPECT_CODE 2
+  STDERR_REGEX "option --sweep-speeds: value 'fast' is not allowed" NO_OUTPUT)
+if(SPRINGS_HAVE_RENDER)
+  # u = 300 m/s closes the box in 3 L_c / (2u) = 0.063 ns; at 0.1 ns per second of video and 30 frames/s
+  # the frames are 3.3 ps apart: t = 0, 3.3 ps, ..., 19 of them.
+  springs_app_test(NAME bonus3.frames APP bonus3_gas ARGS --part b --wall-speed 300 --frames --size 160x120 --playback-speed 1e-10
+    CHECKS "s['results']['b']['frames']['frames'] == 19")
+endif()
