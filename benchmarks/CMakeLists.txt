@@ -40,3 +40,16 @@ if(Boost_FOUND)
 else()
   message(STATUS "Boost (libboost-dev) not found: work_precision is not built")
 endif()
+
+# The event-driven hard-sphere gas (bonus exercise 3): events per second against N and density.
+add_executable(gas_events gas_events.cpp)
+target_link_libraries(gas_events PRIVATE springs::springs)
+target_compile_options(gas_events PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>
+                       $<$<BOOL:${SPRINGS_NATIVE}>:-march=native>)
+if(SPRINGS_BUILD_TESTS)
+  add_test(NAME benchmark.gas_events_smoke
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:gas_events> "-DARGS=--max-particles|1000|--events|20000"
+      -DCSV=${CMAKE_CURRENT_BINARY_DIR}/gas_events_smoke.csv
+      "-DHEADER=particles,packing_fraction,events,collisions"
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_benchmark_smoke.cmake)
+endif()

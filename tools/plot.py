@@ -514,7 +514,79 @@ def draw_ex4(figs, summary):
                    "Exercise 4 %s), macroscopic, %s" % (k, what[k]))
 
 
+def draw_bonus3(figs, summary):
+    """Bonus exercise 3: E_k(t) and the pressure against theory (a); T against the box side (b)."""
+    results = summary.get("results", {})
+    if "a" not in results and "b" not in results:
+        raise PlotError("%s/summary.json has no results for parts a or b" % figs.out_dir)
+    if "a" in results:
+        a = results["a"]
+        table = need(figs.out_dir, [a.get("csv", "a_energy_pressure.csv")])[a.get("csv", "a_energy_pressure.csv")]
+        fig, ax = plt.subplots()
+        e0 = a.get("kinetic_energy_initial_J", table["E_k"][0])
+        ax.plot(table["t"], table["E_k"], color=COLOURS["E_k"], marker=".",
+                label="%s  (t = 0: %s J; largest relative change %s)"
+                % (symbol("E_k"), fmt(e0), fmt(a.get("kinetic_energy_max_relative_change", float("nan")), 2)))
+        keep_flat_lines_flat(ax, table["E_k"])
+        ax.set_xlabel(axis_label(table, "t"))
+        ax.set_ylabel(axis_label(table, "E_k", "total kinetic energy"))
+        start_at_zero(ax, table["t"])
+        ax.set_title("Bonus 3 a): kinetic energy of %d molecules, elastic collisions"
+                     % summary.get("parameters", {}).get("particles", 0))
+        ax.legend(loc="best")
+        figs.save(fig, "bonus3_a_kinetic_energy")
+
+        fig, ax = plt.subplots()
+        measured = [("wall impulse, Eq. 36", a["pressure_wall_Pa"]), ("collision virial", a["pressure_virial_Pa"])]
+        for k, (name, m) in enumerate(measured):
+            ax.errorbar([k], [m["mean"]], yerr=[m["standard_error"]], fmt="o", capsize=6, color="black")
+            ax.annotate("%s\n%s +- %s Pa" % (name, fmt(m["mean"], 6), fmt(m["standard_error"], 2)), (k, m["mean"]),
+                        textcoords="offset points", xytext=(12, -4), fontsize=8)
+        theory = [("N k T / V (ideal, centre volume)", "pressure_ideal_Pa", "tab:blue"),
+                  ("N k T / L^3 (wall-to-wall volume)", "pressure_ideal_wall_to_wall_volume_Pa", "tab:gray"),
+                  ("+ second virial B2 = 2 pi sigma^3 / 3", "pressure_second_virial_Pa", "tab:orange"),
+                  ("Carnahan-Starling", "pressure_carnahan_starling_Pa", "tab:red"),
+                  ("hard spheres in this closed box", "pressure_finite_box_Pa", "tab:green")]
+        for name, key, colour in theory:
+            if key in a:
+                ax.axhline(a[key], color=colour, linestyle="--", linewidth=1, label="%s: %s Pa" % (name, fmt(a[key], 6)))
+        ax.set_xlim(-0.5, 2.5)
+        ax.set_xticks([])
+        ax.set_ylabel("pressure $P$ [Pa]")
+        ax.set_title("Bonus 3 a): pressure at T = %s K, %d blocks" % (fmt(a["temperature_K"]), a["blocks"]))
+        ax.legend(loc="lower right", fontsize=7)
+        figs.save(fig, "bonus3_a_pressure")
+    if "b" in results:
+        b = results["b"]
+        table = need(figs.out_dir, [b.get("csv", "b_temperature.csv")])[b.get("csv", "b_temperature.csv")]
+        fig, ax = plt.subplots()
+        ax.plot(table["L"], table["T"], color="black", label="measured $T = 2 E_k / (3 N k)$, u = %s m/s"
+                % fmt(b["wall_speed_m_per_s"]))
+        ax.plot(table["L"], table["T_adiabat_ideal"], color="tab:blue", linestyle="--",
+                label="ideal adiabat $T V^{2/3}$ = const (x %s)" % fmt(b["ratio_adiabat_ideal"]))
+        ax.plot(table["L"], table["T_adiabat_hard_spheres"], color="tab:red", linestyle=":",
+                label="hard-sphere adiabat (x %s)" % fmt(b["ratio_adiabat_hard_spheres"]))
+        ax.set_xlabel(axis_label(table, "L", "box side $L$ (wall to wall)"))
+        ax.set_ylabel(axis_label(table, "T", "temperature $T$"))
+        ax.invert_xaxis()
+        ax.set_title("Bonus 3 b): compression from 64 V, T rises by %s" % fmt(b["ratio"]))
+        ax.legend(loc="best")
+        figs.save(fig, "bonus3_b_temperature")
+        if "b_sweep" in results:
+            sweep = need(figs.out_dir, [results.get("b_sweep_csv", "b_sweep.csv")])[results.get("b_sweep_csv", "b_sweep.csv")]
+            fig, ax = plt.subplots()
+            ax.semilogx(sweep["u/v_thermal"], sweep["T_final/T_0"], "o-", color="black", label="measured")
+            ax.axhline(sweep["adiabat_hard_spheres"][0], color="tab:red", linestyle=":", label="hard-sphere adiabat")
+            ax.axhline(sweep["adiabat_ideal"][0], color="tab:blue", linestyle="--", label="ideal adiabat")
+            ax.set_xlabel("wall speed / thermal speed $u / \\sqrt{kT_0/m}$")
+            ax.set_ylabel("$T_\\mathrm{final} / T_0$")
+            ax.set_title("Bonus 3 b): heating against the wall speed")
+            ax.legend(loc="best")
+            figs.save(fig, "bonus3_b_sweep")
+
+
 DRAWERS = {"ex1_random": draw_ex1, "ex2_spring": draw_ex2, "ex3_micro": draw_ex3, "ex4_macro": draw_ex4}
+DRAWERS["bonus3_gas"] = draw_bonus3
 
 
 def main(argv=None):
