@@ -2,7 +2,13 @@
 // time per event against N = 10^2 ... 10^6 at packing fractions 0.001 (the exercise's air is
 // 0.0067), 0.1 and 0.3, single thread, and the driver's memory per particle.
 //
-// Usage: gas_events [RESULTS.csv] [--max-particles N] [--events E]
+// Second, the same gas time-stepped for comparison: drift, reflect at the walls and resolve
+// overlapping approaching pairs found with a cell list, every step. Its pressure is biased by
+// O(dt) (spheres are caught inside walls and each other); the table gives, for N = 1000 at the
+// air's packing fraction, the pressure against dt and the wall time next to the exact method's
+// over the same simulated time, and the dt (and time) a pressure bias of 1e-3 needs (COMPARISON.csv).
+//
+// Usage: gas_events [RESULTS.csv] [--max-particles N] [--events E] [--compare COMPARISON.csv]
 //   --max-particles N  largest N (default 1000000; the smoke test uses 1000)
 //   --events E         events timed per configuration after a warm-up of N events
 //                      (default 2000000), in 5 repetitions; the table gives the best and the median.
@@ -41,18 +47,147 @@ HardSphereGas<3> make_gas(long n, double eta) {
   return HardSphereGas<3>(experiments::initial_state<3>(g, 1.0 - 2.0 * g.radius), g.radius, Box<3>::cube(1.0));
 }
 
+/// The baseline: one time step of a hard-sphere gas in the unit cube without events. Cells of
+/// width >= sigma are rebuilt by counting sort every step (arrays allocated once).
+class SteppedGas {
+ public:
+  SteppedGas(const ParticleSystem<3>& s, double radius) : x_(s.x), v_(s.v), r_(radius) {
+    cells_ = std::max(1, static_cast<int>(std::floor(1.0 / (2.0 * r_ * (1.0 + 1e-9)))));
+    cells_ = std::min(cells_, std::max(1, static_cast<int>(std::cbrt(static_cast<double>(x_.rows())))));
+    start_.assign(static_cast<std::size_t>(cells_ * cells_ * cells_) + 1, 0);
+    order_.resize(static_cast<std::size_t>(x_.rows()));
+    cell_.resize(static_cast<std::size_t>(x_.rows()));
+  }
+  /// Momentum delivered to all six walls so far [m v] (unit masses).
+  double impulse() const { return impulse_; }
+
+  void step(double dt) {
+    const Index n = x_.rows();
+    const double lo = -0.5 + r_, hi = 0.5 - r_, sigma2 = 4.0 * r_ * r_;
+    x_ += v_ * dt;
+    for (Index i = 0; i < n; ++i) {
+      for (int d = 0; d < 3; ++d) {
+        if ((x_(i, d) > hi && v_(i, d) > 0.0) || (x_(i, d) < lo && v_(i, d) < 0.0)) {
+          impulse_ += 2.0 * std::abs(v_(i, d));
+          v_(i, d) = -v_(i, d);
+        }
+      }
+    }
+    // Counting sort of the particles into cells.
+    std::fill(start_.begin(), start_.end(), 0);
+    for (Index i = 0; i < n; ++i) {
+      int c = 0;
+      for (int d = 2; d >= 0; --d) c = c * cells_ + std::clamp(static_cast<int>((x_(i, d) + 0.5) * cells_), 0, cells_ - 1);
+      cell_[static_cast<std::size_t>(i)] = c;
+      ++start_[static_cast<std::size_t>(c) + 1];
+    }
+    for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+    fill_ = start_;
+    for (Index i = 0; i < n; ++i) order_[static_cast<std::size_t>(fill_[static_cast<std::size_t>(cell_[static_cast<std::size_t>(i)])]++)] = static_cast<int>(i);
+    // Overlapping, approaching pairs in the same or neighbouring cells collide now.
+    for (Index i = 0; i < n; ++i) {
+      const int c = cell_[static_cast<std::size_t>(i)];
+      const int cx = c % cells_, cy = (c / cells_) % cells_, cz = c / (cells_ * cells_);
+      for (int dz = -1; dz <= 1; ++dz) for (int dy = -1; dy <= 1; ++dy) for (int dx = -1; dx <= 1; ++dx) {
+        const int x = cx + dx, y = cy + dy, z = cz + dz;
+        if (x < 0 || y < 0 || z < 0 || x >= cells_ || y >= cells_ || z >= cells_) continue;
+        const int k = (z * cells_ + y) * cells_ + x;
+        for (int a = start_[static_cast<std::size_t>(k)]; a < start_[static_cast<std::size_t>(k) + 1]; ++a) {
+          const int j = order_[static_cast<std::size_t>(a)];
+          if (j <= i) continue;
+          const Vector3 dr = x_.row(i) - x_.row(j);
+          const Vector3 dv = v_.row(i) - v_.row(j);
+          if (dr.squaredNorm() < sigma2 && dr.dot(dv) < 0.0) {
+            const Vector3 nrm = dr.normalized();
+            const Vector3 j_i = elastic_pair_impulse<3>(nrm, dv, 1.0, 1.0);
+            v_.row(i) += j_i;
+            v_.row(j) -= j_i;
+          }
+        }
+      }
+    }
+  }
+
+ private:
+  Matrix3 x_, v_;
+  double r_;
+  int cells_ = 1;
+  std::vector<int> start_, fill_, order_, cell_;
+  double impulse_ = 0.0;
+};
+
+/// Exact and time-stepped pressure of N = 1000 spheres at the air's packing fraction over the same
+/// simulated time, and the wall time of each.
+void compare_time_stepping(const std::string& path) {
+  const long n = 1000;
+  const double eta = 0.0067, crossings = 10.0, target = 1e-3;
+  auto ed = make_gas(n, eta);
+  const double r = ed.radius(), lc = 1.0 - 2.0 * r;
+  const double t_sim = crossings * lc;  // unit thermal speed
+  const double area = 6.0 * lc * lc;
+  const ParticleSystem<3> start = ed.system();
+  // Exact: the pressure in 20 blocks, for its standard error.
+  std::vector<double> blocks;
+  double before = 0.0;
+  const auto t0 = Clock::now();
+  for (int b = 1; b <= 20; ++b) {
+    ed.advance_to(t_sim * b / 20.0);
+    double impulse = 0.0;
+    for (double i : ed.tally().wall_impulse) impulse += i;
+    blocks.push_back((impulse - before) / (t_sim / 20.0 * area));
+    before = impulse;
+  }
+  const double ed_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  const auto p_ed = experiments::mean_and_error(blocks);
+  std::ofstream csv(path);
+  csv << "method,dt_over_crossing_time,steps,pressure,pressure_error,relative_bias,wall_seconds\n";
+  csv << "event-driven,0,0," << p_ed.mean << "," << p_ed.error << ",0," << ed_seconds << "\n";
+  std::printf("\nN = %ld, eta = %g, %g box-crossing times: event-driven P = %.6g +- %.2g (%.2g relative), %.3f s\n", n, eta,
+              crossings, p_ed.mean, p_ed.error, p_ed.error / p_ed.mean, ed_seconds);
+  std::printf("%22s %10s %14s %12s %10s %10s\n", "dt / crossing time", "steps", "P", "bias", "seconds", "vs exact");
+  // The bias is first order in dt, bias = c dt; c is fitted through the origin at dt where the
+  // bias is far above the statistical noise. A pressure exact to `target` needs dt = target / c,
+  // and the time-stepped cost grows as 1/dt.
+  double sfb = 0.0, sff = 0.0, cost_per_step = 0.0;
+  for (const double f : {1e-2, 3e-3}) {
+    SteppedGas ts(start, r);
+    const double dt = f * lc;
+    const long steps = static_cast<long>(std::llround(t_sim / dt));
+    const auto s0 = Clock::now();
+    for (long k = 0; k < steps; ++k) ts.step(dt);
+    const double seconds = std::chrono::duration<double>(Clock::now() - s0).count();
+    const double p = ts.impulse() / (static_cast<double>(steps) * dt * area);
+    const double bias = p / p_ed.mean - 1;
+    std::printf("%22g %10ld %14.6g %12.3g %10.3f %9.1fx\n", f, steps, p, bias, seconds, seconds / ed_seconds);
+    csv << "time-stepped," << f << "," << steps << "," << p << ",0," << bias << "," << seconds << "\n";
+    sfb += f * bias;
+    sff += f * f;
+    cost_per_step = seconds / static_cast<double>(steps);
+  }
+  const double c = std::abs(sfb / sff);
+  const double f_target = target / c;
+  const double ts_seconds = cost_per_step * crossings / f_target;
+  std::printf("bias = %.3g dt/t_cross; a pressure exact to %g needs dt = %.2g crossing times: %.3g s, %.0fx the exact method\n",
+              c, target, f_target, ts_seconds, ts_seconds / ed_seconds);
+  csv << "time-stepped (bias " << target << "; extrapolated)," << f_target << "," << std::llround(crossings / f_target) << ",,,"
+      << target << "," << ts_seconds << "\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string csv_path = "gas_events.csv";
   long max_particles = 1000000;
   long events = 2000000;
+  std::string compare_path;
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
     if (a == "--max-particles" && k + 1 < argc) {
       max_particles = std::atol(argv[++k]);
     } else if (a == "--events" && k + 1 < argc) {
       events = std::atol(argv[++k]);
+    } else if (a == "--compare" && k + 1 < argc) {
+      compare_path = argv[++k];
     } else if (a.rfind("--", 0) != 0) {
       csv_path = a;
     } else {
@@ -96,5 +231,6 @@ int main(int argc, char** argv) {
           << bytes << "," << setup << "\n";
     }
   }
+  if (!compare_path.empty()) compare_time_stepping(compare_path);
   return 0;
 }
