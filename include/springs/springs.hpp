@@ -31,3 +31,9 @@
 #include <springs/scenes/three_particles.hpp>
 #include <springs/scenes/lattice.hpp>
 #include <springs/scenes/sliding_object.hpp>
+#include <springs/event_driven/collision_time.hpp>
+#include <springs/event_driven/box.hpp>
+#include <springs/event_driven/cell_list.hpp>
+#include <springs/event_driven/event_queue.hpp>
+#include <springs/event_driven/hard_sphere_gas.hpp>
+#include <springs/experiments/gas.hpp>
