@@ -139,22 +139,27 @@ int main(int argc, char** argv) {
       app::record_failure(summary, e);
       summary.save((out / "summary.json").string());
     };
+    // Runs one experiment; a blow-up closes the files, records the failure and goes on to exit 3.
+    auto guarded = [&](auto&& run) {
+      try {
+        return run();
+      } catch (const SimulationError& e) {
+        save_failure(e);
+        throw;
+      }
+    };
     std::ostringstream answer;
 
     if (run_a) {
       csv_a.open((out / "a_energy_pressure.csv").string(),
                  {"t [s]", "E_k [J]", "P_wall [Pa]", "P_virial [Pa]", "pair_collisions [1]", "wall_collisions [1]"});
       auto frames = make_frames(d, out / "frames_a", box_side);
-      GasLawResult a;
-      try {
-        a = run_gas_law<3>(g, d.law, [&](const GasLawBlock& b) {
+      const GasLawResult a = guarded([&] {
+        return run_gas_law<3>(g, d.law, [&](const GasLawBlock& b) {
           csv_a.row({b.t_end, b.kinetic_energy, b.pressure_wall, b.pressure_virial, static_cast<double>(b.pair_collisions),
                      static_cast<double>(b.wall_collisions)});
         }, frames.hook);
-      } catch (const SimulationError& e) {
-        save_failure(e);
-        throw;
-      }
+      });
       csv_a.close();
       if (a.status == RunStatus::interrupted) status = RunStatus::interrupted;
       Json& r = results["a"];
@@ -199,16 +204,12 @@ int main(int argc, char** argv) {
                   "W_walls [J]"});
       const double l0 = lc * std::cbrt(d.compression.volume_factor) + 2.0 * g.radius;
       auto frames = make_frames(d, out / "frames_b", l0);
-      CompressionResult b;
-      try {
-        b = run_compression<3>(g, d.compression, [&](const CompressionSample& c) {
+      const CompressionResult b = guarded([&] {
+        return run_compression<3>(g, d.compression, [&](const CompressionSample& c) {
           csv_b.row({c.t, c.box_side, c.centre_side, c.kinetic_energy, c.temperature, c.temperature_adiabat_ideal,
                      c.temperature_adiabat_hard_spheres, c.wall_work});
         }, frames.hook);
-      } catch (const SimulationError& e) {
-        save_failure(e);
-        throw;
-      }
+      });
       csv_b.close();
       if (b.status == RunStatus::interrupted) status = RunStatus::interrupted;
       auto result_json = [](const CompressionResult& c) {
@@ -252,14 +253,7 @@ int main(int argc, char** argv) {
           }
           CompressionSettings cs = d.compression;
           cs.wall_speed = u;
-          CompressionResult c;
-          try {
-            c = run_compression<3>(g, cs);
-          } catch (const SimulationError& e) {
-            csv_s.close();
-            save_failure(e);
-            throw;
-          }
+          const CompressionResult c = guarded([&] { return run_compression<3>(g, cs); });
           if (c.status == RunStatus::interrupted) {
             status = RunStatus::interrupted;
             break;

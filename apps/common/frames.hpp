@@ -85,14 +85,31 @@ struct CameraPlan2D {
 
 #if SPRINGS_HAVE_RENDER
 
+/// The renderer settings the frame options ask for.
+inline render::RendererSettings renderer_settings(const FrameOptions& o) {
+  render::RendererSettings s;
+  s.width = o.width;
+  s.height = o.height;
+  s.supersample = static_cast<int>(o.supersample);
+  return s;
+}
+
+/// Creates a frame folder; throws with the path on failure.
+inline std::string make_frame_directory(const std::filesystem::path& d) {
+  std::error_code ec;
+  std::filesystem::create_directories(d, ec);
+  if (ec) throw std::runtime_error("cannot create frame folder " + d.string() + ": " + ec.message());
+  return d.string();
+}
+
 /// Draws frames at the FrameClock's times and writes them through a FrameSink (PNG encoding on
 /// its worker thread, so the simulation thread only draws).
 class FrameRecorder {
  public:
   FrameRecorder(const FrameOptions& options, const std::filesystem::path& directory, const CameraPlan2D& plan)
-      : renderer_(settings(options)),
+      : renderer_(renderer_settings(options)),
         clock_(options.fps, options.speed),
-        sink_(make_directory(directory)),
+        sink_(make_frame_directory(directory)),
         plan_(plan) {}
 
   /// Draws and queues the frames due at simulation time t [time] (none, one, or several copies
@@ -144,20 +161,6 @@ class FrameRecorder {
   }
 
  private:
-  static render::RendererSettings settings(const FrameOptions& o) {
-    render::RendererSettings s;
-    s.width = o.width;
-    s.height = o.height;
-    s.supersample = static_cast<int>(o.supersample);
-    return s;
-  }
-  static std::string make_directory(const std::filesystem::path& d) {
-    std::error_code ec;
-    std::filesystem::create_directories(d, ec);
-    if (ec) throw std::runtime_error("cannot create frame folder " + d.string() + ": " + ec.message());
-    return d.string();
-  }
-
   void aim(const SceneView2D& view) {
     const Matrix2& x = *view.x;
     if (plan_.follow_x) {

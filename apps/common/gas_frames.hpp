@@ -22,7 +22,7 @@ class GasFrameRecorder {
  public:
   /// Frames of a gas whose box starts with side `unit` [m]; spheres drawn radius_scale times larger.
   GasFrameRecorder(const FrameOptions& options, const std::filesystem::path& directory, double unit, double radius_scale)
-      : renderer_(settings(options)), sink_(make_directory(directory)), unit_(unit), radius_scale_(radius_scale) {
+      : renderer_(renderer_settings(options)), sink_(make_frame_directory(directory)), unit_(unit), radius_scale_(radius_scale) {
     camera_.target = Vector3::Zero();
     camera_.eye = Vector3(1.1, -2.0, 0.9);
     camera_.up = Vector3(0.0, 0.0, 1.0);
@@ -75,20 +75,6 @@ class GasFrameRecorder {
   }
 
  private:
-  static render::RendererSettings settings(const FrameOptions& o) {
-    render::RendererSettings s;
-    s.width = o.width;
-    s.height = o.height;
-    s.supersample = static_cast<int>(o.supersample);
-    return s;
-  }
-  static std::string make_directory(const std::filesystem::path& d) {
-    std::error_code ec;
-    std::filesystem::create_directories(d, ec);
-    if (ec) throw std::runtime_error("cannot create frame folder " + d.string() + ": " + ec.message());
-    return d.string();
-  }
-
   render::Renderer<3> renderer_;
   render::FrameSink sink_;
   render::Camera3D camera_;
