@@ -188,8 +188,8 @@ void validate(const GasDefinition& g, double centre_side_used) {
 
 /// N spheres at random without overlap in the centre box [-s/2, s/2]^Dim, and their velocities.
 /// Positions: N of the n^Dim sites of a cubic lattice of spacing a = s/n, chosen at random, each
-/// displaced uniformly by up to (a - 2r)/2 per axis, so centres stay 2r apart (for the dilute
-/// air, a - 2r is 94 % of a: almost uniform). Velocities: N(0, kT/m) per component (or the
+/// displaced uniformly by up to (a - 2r)/2 per axis, so centres stay 2r apart (for the
+/// exercise's air, a - 2r is 75 % of a). Velocities: N(0, kT/m) per component (or the
 /// text's reading), the centre-of-mass drift removed, optionally rescaled to T exactly.
 template <int Dim>
 ParticleSystem<Dim> initial_state(const GasDefinition& g, double s) {
