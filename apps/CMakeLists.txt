@@ -21,3 +21,9 @@ endforeach()
 find_package(Threads REQUIRED)
 target_link_libraries(ex3_micro PRIVATE Threads::Threads)
 target_link_libraries(bonus1_slide3d PRIVATE Threads::Threads)
+
+# Bonus exercise 3: the event-driven hard-sphere gas.
+add_executable(bonus3_gas bonus3_gas.cpp)
+target_link_libraries(bonus3_gas PRIVATE springs_app_support)
+target_compile_options(bonus3_gas PRIVATE -Wall -Wextra)
+install(TARGETS bonus3_gas RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
