@@ -10,7 +10,7 @@ if(SPRINGS_HAVE_RENDER)
   target_link_libraries(springs_app_support INTERFACE springs::render)
 endif()
 
-foreach(app ex1_random ex2_spring ex3_micro ex4_macro)
+foreach(app ex1_random ex2_spring ex3_micro ex4_macro bonus2_marble)
   add_executable(${app} ${app}.cpp)
   target_link_libraries(${app} PRIVATE springs_app_support)
   target_compile_options(${app} PRIVATE -Wall -Wextra)

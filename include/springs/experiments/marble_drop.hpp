@@ -3,6 +3,7 @@
 /// The marble dropped into the elastic net (bonus exercise 2, section 3.7): the run, its momentum
 /// and energy ledgers, the bounces, the largest sag and the time to settle.
 
+#include <springs/analysis/static_equilibrium.hpp>
 #include <springs/colliders/collider_set.hpp>
 #include <springs/colliders/marble_contact.hpp>
 #include <springs/energies.hpp>
@@ -65,6 +66,7 @@ struct MarbleSample {
   Vector3 border_impulse = Vector3::Zero();   ///< J_border: springs and contacts at fixed particles [mass length/time]
   Vector3 drag_impulse = Vector3::Zero();     ///< J_drag of the air drag on the free particles [mass length/time]
   Vector3 border_force = Vector3::Zero();     ///< the border's force on the free particles now [force]
+  double momentum_residual = 0.0;  ///< |P - P(0) - J_gravity - J_border - J_drag| [mass length/time]
 
   /// E_k + E_gravity + E_spring + dissipated + lost: the initial energy, if the books close.
   double energy_balance() const { return energies.total() + damping_loss + contact_loss; }
@@ -92,6 +94,7 @@ struct MarbleDropResult {
   double max_energy_residual = 0.0;    ///< max |balance - balance(0)| [energy]
   double max_step_fraction = 0.0;      ///< max (approach speed) dt / R of any contact
   double max_sideways = 0.0;           ///< max sideways displacement of a net particle seen [length]
+  double tail_swing = 0.0;             ///< peak-to-peak marble height over the last 10 % of the run [length]
   long impulses = 0;                   ///< contacts with an impulse
   double wall_seconds = 0.0;
   bool ledger_exact = false;    ///< the integrator's force quadrature is replayed exactly (see below)
@@ -126,6 +129,16 @@ Vector3 synchronized_velocity_of(const ParticleSystem<3>& s, Index i, double dt)
 }
 
 }  // namespace detail
+
+/// The net at rest with the marble resting in it, solved statically (analysis/static_equilibrium),
+/// from the flat net with the marble's centre half a radius above it.
+inline analysis::StaticEquilibrium static_rest(const scenes::NetDefinition& d) {
+  scenes::Net net = scenes::make_net(d);
+  net.system.x.row(net.marble) << d.offset_x, 0.5 * d.marble_radius, d.offset_z;
+  analysis::StaticEquilibriumSettings st;
+  st.g = d.g;
+  return analysis::solve_static_equilibrium(net.system, net.springs, net.marble, d.marble_radius, st);
+}
 
 /// A built drop: the model with the marble's contact, and the net's layout.
 struct MarbleDropScene {
@@ -260,9 +273,7 @@ MarbleDropResult run_marble_drop(MarbleDropScene& sc, I& integrator, const Marbl
     return m;
   };
   auto check = [&](long step, double t, const MarbleSample& m) {
-    result.max_momentum_residual =
-        std::max(result.max_momentum_residual,
-                 (m.momentum - p0 - m.gravity_impulse - m.border_impulse - m.drag_impulse).norm());
+    result.max_momentum_residual = std::max(result.max_momentum_residual, m.momentum_residual);
     result.max_energy_residual = std::max(result.max_energy_residual, std::abs(m.energy_balance() - balance0));
     if (-m.lowest_net_y > result.largest_sag) {
       result.largest_sag = -m.lowest_net_y;
@@ -340,7 +351,9 @@ MarbleDropResult run_marble_drop(MarbleDropScene& sc, I& integrator, const Marbl
     const double bottom = s.x(marble, 1) - radius;
     if (contact.touching > 0) {
       if (!in_contact) {
-        if (!bounce_open || vy < 0.0) {
+        // A bounce closes only once the marble has left it upwards (take-off vy > 0): a graze
+        // while it still falls belongs to the same bounce.
+        if (!bounce_open || (vy < 0.0 && current.takeoff_vy > 0.0)) {
           if (bounce_open) result.bounces.push_back(current);
           current = Bounce{};
           current.impact_time = t;
@@ -357,12 +370,13 @@ MarbleDropResult run_marble_drop(MarbleDropScene& sc, I& integrator, const Marbl
     }
     if (bounce_open && contact.touching == 0) current.apex_height = std::max(current.apex_height, bottom);
     if (step == 0 || step % every == 0 || step == steps) {
-      const MarbleSample m = sample(t);
+      MarbleSample m = sample(t);
       if (step == 0) {
         p0 = m.momentum;
         balance0 = m.energy_balance();
-        result.first = m;
       }
+      m.momentum_residual = (m.momentum - p0 - m.gravity_impulse - m.border_impulse - m.drag_impulse).norm();
+      if (step == 0) result.first = m;
       check(step, t, m);
       sample_t.push_back(t);
       sample_y.push_back(m.marble_y);
@@ -373,7 +387,9 @@ MarbleDropResult run_marble_drop(MarbleDropScene& sc, I& integrator, const Marbl
   });
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   // The last bounce counts if the marble took off from it and reached its apex (vy <= 0 again).
-  if (bounce_open && !in_contact && result.last.marble_vy <= 0.0) result.bounces.push_back(current);
+  if (bounce_open && !in_contact && current.takeoff_vy > 0.0 && result.last.marble_vy <= 0.0) {
+    result.bounces.push_back(current);
+  }
   result.max_step_fraction = contact.max_step_fraction;
   result.impulses = contact.impulses;
   // Settled: the last time the marble was outside the band about its final height.
@@ -386,6 +402,13 @@ MarbleDropResult run_marble_drop(MarbleDropScene& sc, I& integrator, const Marbl
       break;
     }
   }
+  double lo = y_end, hi = y_end;
+  for (std::size_t k = 0; k < sample_y.size(); ++k) {
+    if (sample_t[k] < 0.9 * result.run.time) continue;
+    lo = std::min(lo, sample_y[k]);
+    hi = std::max(hi, sample_y[k]);
+  }
+  result.tail_swing = hi - lo;
   // Settled only if it stayed in the band for at least the last 10 % of the run.
   if (!std::isnan(settle) && settle > 0.9 * result.run.time) settle = std::numeric_limits<double>::quiet_NaN();
   result.settle_time = settle;
