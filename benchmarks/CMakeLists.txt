@@ -23,6 +23,19 @@ if(SPRINGS_BUILD_TESTS)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_benchmark_smoke.cmake)
 endif()
 
+# The marble in a 101 x 101 net (bonus exercise 2): time per step and the share spent in contact.
+add_executable(marble_net marble_net.cpp)
+target_link_libraries(marble_net PRIVATE springs::springs)
+target_compile_options(marble_net PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>
+                       $<$<BOOL:${SPRINGS_NATIVE}>:-march=native>)
+if(SPRINGS_BUILD_TESTS)
+  add_test(NAME benchmark.marble_net_smoke
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:marble_net> "-DARGS=--n|11|--t-end|0.05|--repeats|1"
+      -DCSV=${CMAKE_CURRENT_BINARY_DIR}/marble_net_smoke.csv
+      "-DHEADER=n,particles,springs,steps,dt,repeat,wall_s,us_per_step"
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_benchmark_smoke.cmake)
+endif()
+
 # The work-precision benchmark compares against Boost.Odeint (header-only, Debian libboost-dev).
 find_package(Boost 1.65 QUIET)
 if(Boost_FOUND)

@@ -17,6 +17,7 @@
 #include <springs/forces/random_force.hpp>
 #include <springs/colliders/collider_set.hpp>
 #include <springs/colliders/circle_surface.hpp>
+#include <springs/colliders/marble_contact.hpp>
 #include <springs/model.hpp>
 #include <springs/integrators/integrator.hpp>
 #include <springs/simulation.hpp>
@@ -27,7 +28,10 @@
 #include <springs/analysis/oscillation.hpp>
 #include <springs/analysis/rotating_spring.hpp>
 #include <springs/analysis/friction.hpp>
+#include <springs/analysis/static_equilibrium.hpp>
 #include <springs/scenes/two_body.hpp>
 #include <springs/scenes/three_particles.hpp>
 #include <springs/scenes/lattice.hpp>
 #include <springs/scenes/sliding_object.hpp>
+#include <springs/scenes/net.hpp>
+#include <springs/experiments/marble_drop.hpp>

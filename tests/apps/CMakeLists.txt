@@ -146,3 +146,40 @@ else()
   springs_app_test(NAME frames.unavailable APP ex2_spring ARGS --part a --frames EXPECT_CODE 2
     STDERR_REGEX "this build has no rendering" NO_OUTPUT)
 endif()
+
+# ---- bonus2_marble --------------------------------------------------------------------------------
+# The default drop cut to 3 s (the first bounces; 2.5 s of wall time at most on a shared machine):
+# the momentum ledger closes to round-off (1e-9 of M g t, far above the ~1e-12 it reaches), the
+# first apparent restitution is below 1 (the net takes energy) and the first impact is at
+# t = sqrt(2 H / g) = 0.553 s for H = 1.5 m (plus the few ms until a particle is inside the marble).
+springs_app_test(NAME bonus2.default_first_bounces APP bonus2_marble ARGS --t-end 3 --no-static
+  CHECKS "s['status'] == 'completed'" "s['results']['bounce_count'] >= 2"
+         "0.2 < s['results']['bounces'][0]['apparent_restitution'] < 1"
+         "abs(s['results']['bounces'][0]['impact_time'] - 0.553) < 0.03"
+         "0.3 < s['results']['largest_sag'] < 0.8"
+         "s['results']['ledgers']['max_momentum_residual'] < 1e-9 * s['results']['ledgers']['momentum_scale']"
+         "s['results']['ledgers']['exact_quadrature']" "s['results']['contact']['max_step_fraction'] < 0.05"
+         "s['stability']['auto']" "s['stability']['dt'] <= s['stability']['no_tunnelling_dt_auto']")
+# The undamped, elastic variant: nothing dissipated, the energy kept to 1 % over 2 s.
+springs_app_test(NAME bonus2.elastic_scenario APP bonus2_marble ARGS --scenario ${S}/bonus2_elastic.toml --t-end 2 --no-static
+  CHECKS "s['parameter_sources']['kd'] == 'scenario'" "s['results']['ledgers']['damping_loss'] == 0"
+         "s['results']['ledgers']['contact_loss'] == 0"
+         "s['results']['ledgers']['max_energy_residual_relative'] < 0.01")
+# A small net settles; the static solve agrees with the end of the run within the tolerance the
+# dynamics reach (the marble's remaining swing plus the penalty's penetration).
+springs_app_test(NAME bonus2.small_net_static APP bonus2_marble
+  ARGS --n 11 --marble-mass 0.3 --marble-radius 0.2 --drop-height 0.5 --drag 0.1 --t-end 8
+  CHECKS "s['results']['settled']" "s['results']['static']['converged']" "s['results']['static']['agree']"
+         "abs(s['results']['static']['border_reaction_y'] / s['results']['weight_free'] - 1) < 1e-6")
+springs_app_test(NAME bonus2.restitution_out_of_range APP bonus2_marble ARGS --restitution 1.5 EXPECT_CODE 2
+  STDERR_REGEX "--restitution: value 1.5 is not allowed" NO_OUTPUT)
+springs_app_test(NAME bonus2.marble_larger_than_net APP bonus2_marble ARGS --marble-radius 2 EXPECT_CODE 2
+  STDERR_REGEX "must be smaller than the net" NO_OUTPUT)
+springs_app_test(NAME bonus2.marble_below_spacing APP bonus2_marble ARGS --marble-radius 0.05 EXPECT_CODE 2
+  STDERR_REGEX "below the spacing" NO_OUTPUT)
+springs_app_test(NAME bonus2.net_too_small APP bonus2_marble ARGS --n 2 EXPECT_CODE 2
+  STDERR_REGEX "--n: value 2 is not allowed" NO_OUTPUT)
+springs_app_test(NAME bonus2.zero_mass APP bonus2_marble ARGS --marble-mass 0 EXPECT_CODE 2
+  STDERR_REGEX "--marble-mass: value 0 is not allowed" NO_OUTPUT)
+springs_app_test(NAME bonus2.dt_tunnelling_refused APP bonus2_marble ARGS --drop-height 20 --dt 0.002 EXPECT_CODE 2
+  STDERR_REGEX "more than 10 % of the marble radius per step" NO_OUTPUT)

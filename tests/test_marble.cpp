@@ -1,0 +1,265 @@
+// Bonus exercise 2: the marble's two-way contact, the net, the drop's ledgers and the static
+// equilibrium, against conservation laws and force balance.
+#include <springs/analysis/static_equilibrium.hpp>
+#include <springs/colliders/marble_contact.hpp>
+#include <springs/experiments/marble_drop.hpp>
+#include <springs/integrators/integrator.hpp>
+#include <springs/scenes/net.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using namespace springs;
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
+
+namespace {
+
+/// A marble (index 0, mass M, radius R, at the origin) and one particle (index 1, mass m) inside
+/// it at depth `depth` along the direction (theta, phi), approaching with relative speed u along
+/// the normal and a tangential part.
+ParticleSystem<3> pair(double M, double m, double R, double theta, double phi, double depth) {
+  ParticleSystem<3> s(2, 1.0);
+  s.set_mass(0, M);
+  s.set_mass(1, m);
+  const Vector3 n(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+  Vector3 t = n.cross(Vector3(0.3, 0.1, 0.9)).normalized();
+  s.x.row(0) = Vector3(0.2, -0.1, 0.4);
+  s.x.row(1) = s.x.row(0) + (R - depth) * n;
+  s.v.row(0) = Vector3(0.5, -1.0, 0.25);
+  s.v.row(1) = s.v.row(0) - 2.0 * n + 0.7 * t;  // normal relative velocity -2 (approaching)
+  return s;
+}
+
+/// A small net for the run tests: 11 x 11 particles 0.1 apart (a 1 m net), a 0.3 kg marble of
+/// radius 0.2 dropped from 0.5 m.
+scenes::NetDefinition small_net() {
+  scenes::NetDefinition d;
+  d.n = 11;
+  d.spacing = 0.1;
+  d.particle_mass = 0.005;
+  d.marble_mass = 0.3;
+  d.marble_radius = 0.2;
+  d.drop_height = 0.5;
+  return d;
+}
+
+experiments::MarbleDropResult drop(const scenes::NetDefinition& d, IntegratorKind kind, double t_end,
+                                   double dt = 0.0) {
+  experiments::MarbleDropSettings st;
+  st.integrator = kind;
+  st.t_end = t_end;
+  st.dt = dt > 0.0 ? dt : experiments::tunnelling_time_step(d);
+  auto sc = experiments::make_marble_drop(d, st);
+  return with_integrator(kind, [&](auto integrator) {
+    return experiments::run_marble_drop(sc, integrator, st, [](const auto&, const auto&, const auto&) {});
+  });
+}
+
+}  // namespace
+
+TEST_CASE("marble contact: momentum is conserved to round-off at every angle, energy with e = 1") {
+  const double M = 2.0, m = 0.3, R = 0.25;
+  for (double e : {1.0, 0.6, 0.0}) {
+    for (int a = 0; a < 12; ++a) {
+      for (int b = 0; b < 8; ++b) {
+        const double theta = 3.14159265358979 * (a + 0.5) / 12.0, phi = 6.28318530717959 * b / 8.0;
+        ParticleSystem<3> s = pair(M, m, R, theta, phi, 0.01);
+        const Vector3 p0 = s.linear_momentum();
+        const double ke0 = 0.5 * s.mass.dot(s.v.rowwise().squaredNorm());
+        const Vector3 n = (s.x.row(1) - s.x.row(0)).normalized();
+        const double u0 = (s.v.row(1) - s.v.row(0)).dot(n);
+        const Vector3 tangential0 = (s.v.row(1) - s.v.row(0)) - u0 * n;
+        const Vector3 cm0 = s.centre_of_mass();
+        const ContactImpulse<3> c = resolve_marble_contact(s, 0, 1, R, e);
+        REQUIRE(c.approached);
+        // Equal and opposite impulses: the sum changes by round-off only, a few ulps of |P| ~ 1.
+        CHECK((s.linear_momentum() - p0).norm() < 1e-14);
+        // Overlap removal in proportion to the inverse masses keeps the centre of mass.
+        CHECK((s.centre_of_mass() - cm0).norm() < 1e-15);
+        // u' = -e u along n, tangential relative velocity unchanged (frictionless).
+        const double u1 = (s.v.row(1) - s.v.row(0)).dot(n);
+        CHECK_THAT(u1, WithinAbs(-e * u0, 1e-14));
+        CHECK(((s.v.row(1) - s.v.row(0)) - u1 * n - tangential0).norm() < 1e-14);
+        // Kinetic energy loses exactly 1/2 mu (1 - e^2) u^2, the normal relative kinetic energy
+        // times (1 - e^2); nothing for e = 1.
+        const double mu = 1.0 / (1.0 / m + 1.0 / M);
+        const double ke1 = 0.5 * s.mass.dot(s.v.rowwise().squaredNorm());
+        CHECK_THAT(ke0 - ke1, WithinAbs(0.5 * mu * (1.0 - e * e) * u0 * u0, 1e-14));
+        CHECK_THAT(c.energy_lost, WithinAbs(0.5 * mu * (1.0 - e * e) * u0 * u0, 1e-14));
+        // Mirrored out by (1 + e) x the depth: the pair ends (1 + e) 0.01 outside contact.
+        CHECK_THAT((s.x.row(1) - s.x.row(0)).norm(), WithinAbs(R + e * 0.01, 1e-14));
+      }
+    }
+  }
+}
+
+TEST_CASE("marble contact: a separating particle takes no impulse and is only moved out") {
+  ParticleSystem<3> s = pair(2.0, 0.3, 0.25, 0.4, 1.0, 0.02);
+  const Vector3 n = (s.x.row(1) - s.x.row(0)).normalized();
+  s.v.row(1) = s.v.row(0) + 1.5 * n;
+  const Matrix3 v0 = s.v;
+  const ContactImpulse<3> c = resolve_marble_contact(s, 0, 1, 0.25, 1.0);
+  CHECK(c.touched);
+  CHECK_FALSE(c.approached);
+  CHECK(s.v == v0);
+  CHECK_THAT((s.x.row(1) - s.x.row(0)).norm(), WithinAbs(0.25, 1e-15));
+}
+
+TEST_CASE("marble contact: a fixed particle never moves and the marble bounces as from a wall") {
+  for (double e : {1.0, 0.5}) {
+    ParticleSystem<3> s = pair(2.0, 0.3, 0.25, 0.7, 2.0, 0.01);
+    s.set_fixed(1);
+    const Vector3 x1 = s.x.row(1);
+    const Vector3 n = (s.x.row(1) - s.x.row(0)).normalized();
+    s.v.row(0) = Vector3(0.3, 0.0, 0.0) + 2.0 * n;  // the marble runs into the particle
+    const Vector3 v0 = s.v.row(0);
+    resolve_marble_contact(s, 0, 1, 0.25, e);
+    CHECK(s.x.row(1) == x1.transpose().transpose());
+    CHECK(s.v.row(1).norm() == 0.0);
+    // Wall reflection: the normal component becomes -e times itself, the tangential one stays.
+    const Vector3 v1 = s.v.row(0);
+    CHECK_THAT(v1.dot(n), WithinAbs(-e * v0.dot(n), 1e-14));
+    CHECK((v1 - v1.dot(n) * n - (v0 - v0.dot(n) * n)).norm() < 1e-14);
+    // The marble alone moved out, (1 + e) x the depth from the contact distance.
+    CHECK_THAT((s.x.row(1) - s.x.row(0)).norm(), WithinAbs(0.25 + e * 0.01, 1e-14));
+  }
+}
+
+TEST_CASE("net: a fixed border, pre-tensioned springs, the marble above the centre") {
+  scenes::NetDefinition d = small_net();
+  const scenes::Net net = scenes::make_net(d);
+  CHECK(net.system.size() == 11 * 11 + 1);
+  long fixed = 0;
+  for (Index p = 0; p < net.net_size(); ++p) fixed += net.system.is_fixed(p) ? 1 : 0;
+  CHECK(fixed == 4 * 10);
+  // The 2D object's pattern: 2 n (n-1) structural + 2 (n-1)^2 shear springs.
+  CHECK(net.springs.size() == 2 * 11 * 10 + 2 * 10 * 10);
+  for (const Spring& s : net.springs.to_springs()) {
+    const double built = (net.system.x.row(s.from) - net.system.x.row(s.to)).norm();
+    CHECK_THAT(s.rest_length, WithinRel(0.9 * built, 1e-12));
+  }
+  CHECK_THAT(net.system.x(net.marble, 1), WithinRel(d.drop_height + d.marble_radius, 1e-15));
+  CHECK(net.system.mass[net.marble] == d.marble_mass);
+}
+
+TEST_CASE("net: bad definitions are refused with the field and the value") {
+  auto refused = [](scenes::NetDefinition d, const char* what) {
+    try {
+      scenes::validate(d);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what()).find(what) != std::string::npos;
+    }
+    return false;
+  };
+  scenes::NetDefinition d = small_net();
+  auto with = [&](auto change) {
+    scenes::NetDefinition c = d;
+    change(c);
+    return c;
+  };
+  CHECK(refused(with([](auto& c) { c.n = 2; }), "at least 3 x 3"));
+  CHECK(refused(with([](auto& c) { c.marble_radius = 0.6; }), "smaller than the net"));
+  CHECK(refused(with([](auto& c) { c.marble_radius = 0.05; }), "below the spacing"));
+  CHECK(refused(with([](auto& c) { c.marble_mass = 0.0; }), "marble mass"));
+  CHECK(refused(with([](auto& c) { c.particle_mass = -1.0; }), "particle mass"));
+  CHECK(refused(with([](auto& c) { c.restitution = 1.5; }), "restitution"));
+}
+
+TEST_CASE("marble drop: the momentum ledger closes to round-off over a run with many contacts") {
+  // Leap-frog and symplectic Euler with damping and drag; Verlet without drag (its force sees the
+  // predictor velocity). Round-off: each step adds a few ulps of the largest force sums (the
+  // border's ~ weight W), so after N steps about sqrt(N) 1e-16 W dt N... far below 1e-9 W t.
+  for (IntegratorKind kind : {IntegratorKind::leapfrog, IntegratorKind::symplectic_euler, IntegratorKind::verlet}) {
+    scenes::NetDefinition d = small_net();
+    if (kind == IntegratorKind::verlet) d.drag = 0.0;
+    const auto r = drop(d, kind, 1.5);
+    CAPTURE(integrator_name(kind));
+    CHECK(r.ledger_exact);
+    CHECK(r.impulses > 50);
+    const double weight = d.g * (d.marble_mass + d.particle_mass * 81.0);
+    CHECK(r.max_momentum_residual < 1e-9 * weight * r.run.time);
+    // The gravity impulse is of the same order as the border's: the check is not vacuous.
+    CHECK(std::abs(r.last.border_impulse[1]) > 0.1 * weight * r.run.time);
+  }
+}
+
+TEST_CASE("marble drop: undamped and elastic, the energy is kept to the integrator's first-order error") {
+  scenes::NetDefinition d = small_net();
+  d.kd = 0.0;
+  d.drag = 0.0;
+  d.restitution = 1.0;
+  const double dt = experiments::tunnelling_time_step(d);
+  const auto coarse = drop(d, IntegratorKind::leapfrog, 1.0, dt);
+  const auto fine = drop(d, IntegratorKind::leapfrog, 1.0, 0.5 * dt);
+  REQUIRE(coarse.bounces.size() >= 1);
+  const double e0 = std::abs(coarse.first.energy_balance());
+  // The contact (impulse after the drift, mirrored out) is first order in dt: the error halves
+  // with dt (allow 0.75 for the chaotic contact sequence), and at the app's dt stays below 1 %.
+  CHECK(coarse.max_energy_residual < 0.01 * e0);
+  CHECK(fine.max_energy_residual < 0.75 * coarse.max_energy_residual);
+  CHECK(coarse.last.damping_loss == 0.0);
+  CHECK(coarse.last.contact_loss == 0.0);
+}
+
+TEST_CASE("marble drop: fixed border particles never move, with every integrator") {
+  for (IntegratorKind kind : integrator_kinds()) {
+    scenes::NetDefinition d = small_net();
+    experiments::MarbleDropSettings st;
+    st.integrator = kind;
+    st.t_end = 0.5;
+    st.dt = experiments::tunnelling_time_step(d);
+    auto sc = experiments::make_marble_drop(d, st);
+    const Matrix3 x0 = sc.model.system.x;
+    const auto r = with_integrator(kind, [&](auto integrator) {
+      return experiments::run_marble_drop(sc, integrator, st, [](const auto&, const auto&, const auto&) {});
+    });
+    CAPTURE(integrator_name(kind));
+    CHECK(r.impulses > 0);  // the marble reached the net
+    for (Index p : sc.fixed) {
+      CHECK(sc.model.system.x.row(p) == x0.row(p));
+      CHECK(sc.model.system.v.row(p).norm() == 0.0);
+    }
+  }
+}
+
+TEST_CASE("marble drop: a fast marble between particles never ends below the net") {
+  // The worst place: above the middle of a cell (half a spacing off in x and z), from 5 m
+  // (10 m/s at impact), with the app's auto dt.
+  scenes::NetDefinition d = small_net();
+  d.offset_x = 0.05;
+  d.offset_z = 0.05;
+  d.drop_height = 5.0;
+  d.kd = 0.0;
+  d.drag = 0.0;
+  const auto r = drop(d, IntegratorKind::leapfrog, 1.6);
+  CHECK(r.impulses > 0);
+  CHECK(r.max_step_fraction < 0.05);
+  // The marble's lowest point stays above the lowest net particle all along (checked at every
+  // sample by the run, which would stop with "went through the net"), and at the end.
+  CHECK(r.last.marble_y - d.marble_radius > r.last.lowest_net_y - 1e-12);
+}
+
+TEST_CASE("marble at rest: border reaction equals the weight; static solve and long run agree") {
+  scenes::NetDefinition d = small_net();
+  d.kd = 0.3;
+  d.drag = 0.1;  // the small net settles within the run only with a stronger drag (rate 20/s)
+  const double weight = d.g * (d.marble_mass + d.particle_mass * 81.0);
+  const analysis::StaticEquilibrium st = experiments::static_rest(d);
+  REQUIRE(st.converged);
+  // Force balance at the solution: |grad E| < 1e-7 W, so the reaction differs from the weight by
+  // at most that, plus the contact's penalty force on the fixed particles (none here).
+  CHECK_THAT(st.border_reaction_y, WithinAbs(weight, 1e-6 * weight));
+  CHECK(st.max_penetration < 1e-4 * d.marble_radius);
+  const auto r = drop(d, IntegratorKind::leapfrog, 8.0);
+  REQUIRE(std::isfinite(r.settle_time));
+  // The long run: the marble still swings by tail_swing; the static solution is within that,
+  // plus the penalty's penetration, plus 1e-4 R for the hard contact's rattle.
+  const double tolerance = r.tail_swing + st.max_penetration + 1e-4 * d.marble_radius;
+  CHECK_THAT(r.last.marble_y, WithinAbs(st.marble_y, tolerance));
+  CHECK(tolerance < 0.02 * (d.drop_height + d.marble_radius));
+  // The border's vertical force at the end carries the weight, up to the net's remaining
+  // vertical acceleration (M a with a ~ omega^2 x swing, a few % of g).
+  CHECK_THAT(r.last.border_force[1], WithinRel(weight, 0.05));
+}
