@@ -3,6 +3,7 @@
 /// time to settle, and the final sag against the static equilibrium.
 
 #include "common/app.hpp"
+#include "common/frames.hpp"
 #include "common/time_step.hpp"
 
 #include <springs/experiments/marble_drop.hpp>
@@ -10,7 +11,9 @@
 #include <springs/stability.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -50,6 +53,75 @@ Json settings_json(const scenes::NetDefinition& d) {
   return j;
 }
 
+#if SPRINGS_HAVE_RENDER
+/// 3D frames of the drop: a perspective view from above at an angle, the net's springs coloured
+/// by strain, the marble a shaded sphere. Drawn at the frame clock's times; PNG encoding runs on
+/// the sink's worker thread (as FrameRecorder does for the 2D apps).
+class MarbleFrames {
+ public:
+  MarbleFrames(const app::FrameOptions& o, const std::filesystem::path& dir, const scenes::NetDefinition& d)
+      : renderer_(settings(o)), clock_(o.fps, o.speed), sink_(make_directory(dir)) {
+    const double half = 0.5 * static_cast<double>(d.n - 1) * d.spacing;
+    camera_.eye = Vector3(1.9 * half, 1.3 * half, 2.3 * half);
+    camera_.target = Vector3(0.0, -0.15 * half, 0.0);
+    camera_.up = Vector3(0.0, 1.0, 0.0);
+    camera_.vertical_fov_degrees = 40.0;
+    camera_.far_distance = 20.0 * half;
+    radius_ = d.marble_radius;
+  }
+  void capture(double t, const ParticleSystem<3>& s, const SpringList& springs, Index marble) {
+    const long long due = clock_.due_frames(t);
+    if (due == 0) return;
+    renderer_.begin_frame(camera_);
+    renderer_.draw_springs(s.x, springs, 1.5);
+    marble_ = s.x.row(marble);
+    renderer_.draw_particles(marble_, radius_, render::Colour{210, 120, 40});  // an orange marble
+    const render::Image& image = renderer_.end_frame();
+    const double ms = renderer_.last_frame_milliseconds();
+    for (long long k = 0; k < due; ++k) sink_.push(image, k == 0 ? ms : 0.0);
+  }
+  Json finish() {
+    sink_.finish();
+    const auto t = sink_.timings();
+    Json j = Json::object();
+    j["directory"] = sink_.directory();
+    j["frames"] = static_cast<long>(t.frames);
+    j["fps"] = clock_.fps();
+    j["speed"] = clock_.speed();
+    j["draw_ms_per_frame"] = t.draw_per_frame();
+    j["encode_ms_per_frame"] = t.encode_per_frame();
+    return j;
+  }
+
+ private:
+  static render::RendererSettings settings(const app::FrameOptions& o) {
+    render::RendererSettings r;
+    r.width = o.width;
+    r.height = o.height;
+    r.supersample = static_cast<int>(o.supersample);
+    return r;
+  }
+  static std::string make_directory(const std::filesystem::path& d) {
+    std::filesystem::create_directories(d);
+    return d.string();
+  }
+  render::Renderer<3> renderer_;
+  render::FrameClock clock_;
+  render::FrameSink sink_;
+  render::Camera3D camera_;
+  Matrix3 marble_ = Matrix3::Zero(1, 3);
+  double radius_ = 0.0;
+};
+#else
+/// Without OSMesa validate_frame_options() refuses --frames, so this is never constructed.
+class MarbleFrames {
+ public:
+  MarbleFrames(const app::FrameOptions&, const std::filesystem::path&, const scenes::NetDefinition&) {}
+  void capture(double, const ParticleSystem<3>&, const SpringList&, Index) {}
+  Json finish() { return Json(); }
+};
+#endif
+
 Json nan_as_null(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 
 }  // namespace
@@ -83,7 +155,11 @@ int main(int argc, char** argv) {
     p.add("sample-interval", o.sample_interval, "time between CSV rows", "time", app::Range::positive(1e3));
     p.add_flag("static", o.static_solve, "solve the static equilibrium and compare the final sag with it");
     p.add_text("out", o.out, "output folder");
+    app::FrameOptions frame_options;
+    frame_options.speed = 0.5;
+    app::add_frame_options(p, frame_options);
     if (!p.parse(argc, argv)) return app::exit_ok;
+    app::validate_frame_options(frame_options);
     try {
       scenes::validate(d);
     } catch (const std::invalid_argument& e) {
@@ -129,11 +205,15 @@ int main(int argc, char** argv) {
                    "Py [mass length/time]", "Pz [mass length/time]", "Jy_gravity [mass length/time]",
                    "Jx_border [mass length/time]", "Jy_border [mass length/time]", "Jz_border [mass length/time]",
                    "Jy_drag [mass length/time]", "momentum_residual [mass length/time]", "Fy_border [force]"});
+    std::unique_ptr<MarbleFrames> frames;
+    if (frame_options.enabled) frames = std::make_unique<MarbleFrames>(frame_options, out / "frames", d);
     experiments::MarbleDropResult r;
     try {
       r = with_integrator(kind, [&](auto integrator) {
         return experiments::run_marble_drop(scene, integrator, settings, [&](const experiments::MarbleSample& m,
-                                                                              const ParticleSystem<3>&, const Matrix3&) {
+                                                                              const ParticleSystem<3>& sys,
+                                                                              const Matrix3&) {
+          if (frames) frames->capture(m.t, sys, scene.net.springs, scene.net.marble);
           csv.row({m.t, m.marble_y, m.marble_vy, m.lowest_net_y, static_cast<double>(m.touching), m.energies.kinetic,
                    m.energies.potential, m.energies.spring, m.damping_loss, m.contact_loss, m.energy_balance(),
                    m.momentum[0], m.momentum[1], m.momentum[2], m.gravity_impulse[1], m.border_impulse[0],
@@ -147,6 +227,7 @@ int main(int argc, char** argv) {
       throw;
     }
     csv.close();
+    if (frames) summary["frames"] = frames->finish();
 
     Json res = Json::object();
     res["largest_sag"] = r.largest_sag;

@@ -183,3 +183,8 @@ springs_app_test(NAME bonus2.zero_mass APP bonus2_marble ARGS --marble-mass 0 EX
   STDERR_REGEX "--marble-mass: value 0 is not allowed" NO_OUTPUT)
 springs_app_test(NAME bonus2.dt_tunnelling_refused APP bonus2_marble ARGS --drop-height 20 --dt 0.002 EXPECT_CODE 2
   STDERR_REGEX "more than 10 % of the marble radius per step" NO_OUTPUT)
+if(SPRINGS_HAVE_RENDER)
+  # 0.2 s shown at half speed and 30 frames/s: frames at t = 0, 1/60, ..., 0.2 (13 of them).
+  springs_app_test(NAME bonus2.frames APP bonus2_marble ARGS --t-end 0.2 --no-static --frames --size 320x180
+    CHECKS "s['frames']['frames'] == 13" "s['frames']['encode_ms_per_frame'] > 0")
+endif()

@@ -102,20 +102,31 @@ struct MarbleDropResult {
 
 namespace detail {
 
-/// Sum over springs of the damping power kd (rdot . r)^2/|r|^2 [energy/time] at (x, v).
-inline double damping_power(const ParticleSystem<3>& s, const SpringList& springs) {
-  double p = 0.0;
+/// Work done against the spring damping and the drag over one step [energy]: the damping force
+/// the integrator used, from the positions and velocities (x0, v0) of the last force evaluation,
+/// times the displacement of the step, x1 - x0 (collider moves included):
+///   W = sum_springs kd (r0^ . rdot0) (r0^ . (r1 - r0)) + c sum_free v0 . (x1 - x0),
+/// r = x_a - x_b. For leap-frog this is the energy the kick removes exactly (F^n acts over
+/// X^{n+1} - X^n = dt V^{n+1/2}), so the ledger closes to the conservative part's error.
+inline double dissipated_work(const Matrix3& x0, const Matrix3& v0, const Matrix3& x1, const ParticleSystem<3>& s,
+                              const SpringList& springs, double drag) {
+  double w = 0.0;
   for (Index a = 0; a < springs.particle_count(); ++a) {
     for (Index k = springs.offsets[a]; k < springs.offsets[a + 1]; ++k) {
       const double kd = springs.kd[static_cast<std::size_t>(k)];
       if (kd == 0.0) continue;
       const Index b = springs.other[static_cast<std::size_t>(k)];
-      const Vector3 r = s.x.row(a) - s.x.row(b);
-      const double rate = r.dot(s.v.row(a) - s.v.row(b));
-      p += kd * rate * rate / r.squaredNorm();
+      const Vector3 r0 = x0.row(a) - x0.row(b);
+      const Vector3 moved = Vector3(x1.row(a) - x1.row(b)) - r0;
+      w += kd * r0.dot(v0.row(a) - v0.row(b)) * r0.dot(moved) / r0.squaredNorm();
     }
   }
-  return p;
+  if (drag > 0.0) {
+    for (Index p = 0; p < s.size(); ++p) {
+      if (!s.is_fixed(p)) w += drag * v0.row(p).dot(x1.row(p) - x0.row(p));
+    }
+  }
+  return w;
 }
 
 /// The velocity of one particle at the instant of x (leap-frog keeps v half a step back).
@@ -185,8 +196,8 @@ inline MarbleDropScene make_marble_drop(const scenes::NetDefinition& d, const Ma
 /// observer does not see, and the trapezoid of B then closes them to the method's accuracy.
 ///
 /// Energy ledger: E_k + E_gravity + E_spring + W_damping + W_contacts = E(0), with W_damping the
-/// trapezoid of the damping and drag power sum kd (rdot . r)^2/|r|^2 + c |v|^2 per step and W_contacts the contacts' exact losses; it closes
-/// to the integrator's energy error.
+/// work of the damping and drag forces the integrator used over each step (dissipated_work) and
+/// W_contacts the contacts' exact losses; it closes to the integrator's and the contact's error.
 ///
 /// Guards (SimulationError, output so far kept): a non-finite state; a contact that closed more
 /// than max_step_fraction x R in one step (tunnelling risk: use a smaller dt); a net particle
@@ -237,7 +248,8 @@ MarbleDropResult run_marble_drop(MarbleDropScene& sc, I& integrator, const Marbl
     }
     return f;
   };
-  double damping_loss = 0.0, p_prev = 0.0;
+  double damping_loss = 0.0;
+  Matrix3 x_prev = s.x, v_prev = s.v;  // state of the last force evaluation
   Vector3 p0 = Vector3::Zero();
   double balance0 = 0.0;
   std::vector<double> sample_t, sample_y;
@@ -333,9 +345,9 @@ MarbleDropResult run_marble_drop(MarbleDropScene& sc, I& integrator, const Marbl
     if (step > 0) drag_impulse += trapezoid ? Vector3(0.5 * dt * (d_prev + df)) : Vector3(dt * d_prev);
     d_prev = df;
     if (damped || drag > 0.0) {
-      const double p = detail::damping_power(s, springs) + drag * (step == 0 ? v_n : s.v).squaredNorm();
-      if (step > 0) damping_loss += 0.5 * dt * (p_prev + p);
-      p_prev = p;
+      if (step > 0) damping_loss += detail::dissipated_work(x_prev, v_prev, s.x, s, springs, drag);
+      x_prev = s.x;
+      v_prev = step == 0 ? v_n : s.v;
     }
     if (contact.max_step_fraction > settings.max_step_fraction) {
       std::ostringstream msg;
