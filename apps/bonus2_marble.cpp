@@ -60,7 +60,9 @@ Json settings_json(const scenes::NetDefinition& d) {
 class MarbleFrames {
  public:
   MarbleFrames(const app::FrameOptions& o, const std::filesystem::path& dir, const scenes::NetDefinition& d)
-      : renderer_(settings(o)), clock_(o.fps, o.speed), sink_(make_directory(dir)) {
+      : renderer_(app::FrameRecorder::settings(o)),
+        clock_(o.fps, o.speed),
+        sink_(app::FrameRecorder::make_directory(dir)) {
     const double half = 0.5 * static_cast<double>(d.n - 1) * d.spacing;
     camera_.eye = Vector3(1.9 * half, 1.3 * half, 2.3 * half);
     camera_.target = Vector3(0.0, -0.15 * half, 0.0);
@@ -94,17 +96,6 @@ class MarbleFrames {
   }
 
  private:
-  static render::RendererSettings settings(const app::FrameOptions& o) {
-    render::RendererSettings r;
-    r.width = o.width;
-    r.height = o.height;
-    r.supersample = static_cast<int>(o.supersample);
-    return r;
-  }
-  static std::string make_directory(const std::filesystem::path& d) {
-    std::filesystem::create_directories(d);
-    return d.string();
-  }
   render::Renderer<3> renderer_;
   render::FrameClock clock_;
   render::FrameSink sink_;

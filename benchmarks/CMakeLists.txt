@@ -30,7 +30,7 @@ target_compile_options(marble_net PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -
                        $<$<BOOL:${SPRINGS_NATIVE}>:-march=native>)
 if(SPRINGS_BUILD_TESTS)
   add_test(NAME benchmark.marble_net_smoke
-    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:marble_net> "-DARGS=--n|11|--t-end|0.05|--repeats|1"
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:marble_net> "-DARGS=--n|21|--t-end|0.02|--repeats|1"
       -DCSV=${CMAKE_CURRENT_BINARY_DIR}/marble_net_smoke.csv
       "-DHEADER=n,particles,springs,steps,dt,repeat,wall_s,us_per_step"
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_benchmark_smoke.cmake)

@@ -143,7 +143,7 @@ class FrameRecorder {
     return j;
   }
 
- private:
+  /// The renderer settings and the frame folder for options `o` (also for bonus2_marble's 3D frames).
   static render::RendererSettings settings(const FrameOptions& o) {
     render::RendererSettings s;
     s.width = o.width;
@@ -158,6 +158,7 @@ class FrameRecorder {
     return d.string();
   }
 
+ private:
   void aim(const SceneView2D& view) {
     const Matrix2& x = *view.x;
     if (plan_.follow_x) {
