@@ -82,17 +82,9 @@ class MarbleFrames {
     const double ms = renderer_.last_frame_milliseconds();
     for (long long k = 0; k < due; ++k) sink_.push(image, k == 0 ? ms : 0.0);
   }
-  Json finish() {
+  Json finish(double run_seconds) {
     sink_.finish();
-    const auto t = sink_.timings();
-    Json j = Json::object();
-    j["directory"] = sink_.directory();
-    j["frames"] = static_cast<long>(t.frames);
-    j["fps"] = clock_.fps();
-    j["speed"] = clock_.speed();
-    j["draw_ms_per_frame"] = t.draw_per_frame();
-    j["encode_ms_per_frame"] = t.encode_per_frame();
-    return j;
+    return app::FrameRecorder::timings_json(sink_, clock_, run_seconds);
   }
 
  private:
@@ -109,7 +101,7 @@ class MarbleFrames {
  public:
   MarbleFrames(const app::FrameOptions&, const std::filesystem::path&, const scenes::NetDefinition&) {}
   void capture(double, const ParticleSystem<3>&, const SpringList&, Index) {}
-  Json finish() { return Json(); }
+  Json finish(double) { return Json(); }
 };
 #endif
 
@@ -218,7 +210,7 @@ int main(int argc, char** argv) {
       throw;
     }
     csv.close();
-    if (frames) summary["frames"] = frames->finish();
+    if (frames) summary["frames"] = frames->finish(r.wall_seconds);
 
     Json res = Json::object();
     res["largest_sag"] = r.largest_sag;

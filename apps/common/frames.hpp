@@ -129,12 +129,17 @@ class FrameRecorder {
   /// time of the whole run, to report the share that drawing and waiting for the encoder took.
   io::Json finish(double run_seconds) {
     sink_.finish();
-    const auto t = sink_.timings();
+    return timings_json(sink_, clock_, run_seconds);
+  }
+
+  /// The timings of a finished sink for summary.json (also for bonus2_marble's 3D frames).
+  static io::Json timings_json(const render::FrameSink& sink, const render::FrameClock& clock, double run_seconds) {
+    const auto t = sink.timings();
     io::Json j = io::Json::object();
-    j["directory"] = sink_.directory();
+    j["directory"] = sink.directory();
     j["frames"] = static_cast<long>(t.frames);
-    j["fps"] = clock_.fps();
-    j["speed"] = clock_.speed();
+    j["fps"] = clock.fps();
+    j["speed"] = clock.speed();
     j["draw_ms_per_frame"] = t.draw_per_frame();
     j["encode_ms_per_frame"] = t.encode_per_frame();
     j["wait_ms_total"] = t.wait_milliseconds;
