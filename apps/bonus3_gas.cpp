@@ -46,6 +46,11 @@ Json mean_error_json(const MeanError& m) {
 struct PartFrames {
   std::unique_ptr<app::GasFrameRecorder> recorder;
   GasFrames<3> hook;
+  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
+  /// Waits for the encoder: the frame timings, with the share of the part's wall time they took.
+  io::Json finish() {
+    return recorder->finish(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+  }
 };
 PartFrames make_frames(const GasAppDefinition& d, const std::filesystem::path& dir, double unit) {
   PartFrames f;
@@ -187,7 +192,7 @@ int main(int argc, char** argv) {
       r["events"] = static_cast<double>(a.events);
       r["mean_free_time_s"] = a.mean_free_time;
       r["mean_free_time_enskog_s"] = a.mean_free_time_enskog;
-      if (frames.recorder) r["frames"] = frames.recorder->finish();
+      if (frames.recorder) r["frames"] = frames.finish();
       answer << "(a) P on the walls = " << a.pressure_wall.mean << " +- " << a.pressure_wall.error << " Pa over " << a.blocks
              << " blocks of " << a.block_duration << " s (" << a.pair_collisions << " pair and " << a.wall_collisions
              << " wall collisions); NkT/V = " << a.pressure_ideal << " Pa at the measured T = " << a.temperature
@@ -234,7 +239,7 @@ int main(int argc, char** argv) {
       };
       results["b"] = result_json(b);
       results["b"]["csv"] = "b_temperature.csv";
-      if (frames.recorder) results["b"]["frames"] = frames.recorder->finish();
+      if (frames.recorder) results["b"]["frames"] = frames.finish();
       answer << "(b) walls closing at u = " << b.wall_speed << " m/s (u/sqrt(kT/m) = " << b.wall_speed / b.thermal_speed
              << "), side " << b.box_side_initial << " -> " << b.box_side_final << " m in " << b.duration << " s: T "
              << b.temperature_initial << " -> " << b.temperature_final << " K, a factor " << b.ratio

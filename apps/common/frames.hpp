@@ -135,15 +135,14 @@ inline std::string make_frame_directory(const std::filesystem::path& d) {
   return d.string();
 }
 
-/// Draws frames at the FrameClock's times and writes them through a FrameSink (PNG encoding on
-/// its worker thread, so the simulation thread only draws), or with --video through a VideoSink
-/// (raw frames piped to ffmpeg; no frame folder).
-class FrameRecorder {
+/// Where an app's drawn frames go, shared by every recorder (2D here, the 3D ones beside the
+/// apps): the frame clock (frame times in simulation time), and either PNG files through a
+/// FrameSink (encoded on its worker threads, so the simulation thread only draws) or, with
+/// --video, one MP4 through a VideoSink (raw frames piped to ffmpeg; no frame folder).
+class FrameOutput {
  public:
-  FrameRecorder(const FrameOptions& options, const std::filesystem::path& directory, const CameraPlan2D& plan)
-      : renderer_(renderer_settings(options)),
-        clock_(options.fps, options.speed),
-        plan_(plan) {
+  FrameOutput(const FrameOptions& options, const std::filesystem::path& directory)
+      : clock_(options.fps, options.speed) {
     if (options.video.empty()) {
       sink_.emplace(make_frame_directory(directory));
     } else {
@@ -151,35 +150,14 @@ class FrameRecorder {
     }
   }
 
-  /// Draws and queues the frames due at simulation time t [time] (none, one, or several copies
-  /// of one image when a step spans several frame times).
-  void capture(double t, const SceneView2D& view) {
-    const long long due = clock_.due_frames(t);
-    if (due == 0) return;
-    aim(view);
-    renderer_.begin_frame(camera_);
-    if (view.circle_x && !view.circle_x->empty()) {
-      circles_.resize(static_cast<Index>(view.circle_x->size()), 2);
-      for (Index k = 0; k < circles_.rows(); ++k) circles_.row(k) << (*view.circle_x)[static_cast<std::size_t>(k)], view.circle_y;
-      renderer_.draw_circles(circles_, view.circle_radius, render::colours::obstacle);
-    }
-    if (view.springs) renderer_.draw_springs(*view.x, *view.springs, 2.0);
-    if (view.edges && !view.edges->empty()) {
-      const auto& edges = *view.edges;
-      starts_.resize(static_cast<Index>(edges.size()), 2);
-      ends_.resize(starts_.rows(), 2);
-      for (std::size_t k = 0; k < edges.size(); ++k) {
-        starts_.row(static_cast<Index>(k)) = view.x->row(edges[k].first);
-        ends_.row(static_cast<Index>(k)) = view.x->row(edges[k].second);
-      }
-      renderer_.draw_segments(starts_, ends_, render::colours::relaxed, 2.0);
-    }
-    const double radius = std::max(view.particle_radius, view.min_particle_pixels * camera_.world_per_pixel(renderer_.height()));
-    renderer_.draw_particles(*view.x, radius, render::colours::particle);
-    const render::Image& image = renderer_.end_frame();
-    const double draw_ms = renderer_.last_frame_milliseconds();
+  /// How many frames fall due by simulation time t [time] (0 = nothing to draw).
+  long long due_frames(double t) { return clock_.due_frames(t); }
+
+  /// Writes `copies` copies of one drawn image (several when a step spans several frame times);
+  /// `draw_ms` is what drawing it took [ms].
+  void push(const render::Image& image, long long copies, double draw_ms) {
     draw_milliseconds_ += draw_ms;
-    for (long long k = 0; k < due; ++k) {
+    for (long long k = 0; k < copies; ++k) {
       if (video_) {
         const auto t0 = std::chrono::steady_clock::now();
         video_->push(image);
@@ -225,6 +203,52 @@ class FrameRecorder {
   }
 
  private:
+  render::FrameClock clock_;
+  std::optional<render::FrameSink> sink_;    ///< PNG frames, or
+  std::optional<render::VideoSink> video_;   ///< --video
+  double draw_milliseconds_ = 0.0, wait_milliseconds_ = 0.0;  ///< --video: drawing, and writing to ffmpeg
+};
+
+/// Draws a 2D scene (particles, springs, extra edges, rigid circles) at the frame times of a
+/// FrameOutput, with a camera that follows the object or fits everything seen so far.
+class FrameRecorder {
+ public:
+  FrameRecorder(const FrameOptions& options, const std::filesystem::path& directory, const CameraPlan2D& plan)
+      : renderer_(renderer_settings(options)), output_(options, directory), plan_(plan) {}
+
+  /// Draws and queues the frames due at simulation time t [time] (none, one, or several copies
+  /// of one image when a step spans several frame times).
+  void capture(double t, const SceneView2D& view) {
+    const long long due = output_.due_frames(t);
+    if (due == 0) return;
+    aim(view);
+    renderer_.begin_frame(camera_);
+    if (view.circle_x && !view.circle_x->empty()) {
+      circles_.resize(static_cast<Index>(view.circle_x->size()), 2);
+      for (Index k = 0; k < circles_.rows(); ++k) circles_.row(k) << (*view.circle_x)[static_cast<std::size_t>(k)], view.circle_y;
+      renderer_.draw_circles(circles_, view.circle_radius, render::colours::obstacle);
+    }
+    if (view.springs) renderer_.draw_springs(*view.x, *view.springs, 2.0);
+    if (view.edges && !view.edges->empty()) {
+      const auto& edges = *view.edges;
+      starts_.resize(static_cast<Index>(edges.size()), 2);
+      ends_.resize(starts_.rows(), 2);
+      for (std::size_t k = 0; k < edges.size(); ++k) {
+        starts_.row(static_cast<Index>(k)) = view.x->row(edges[k].first);
+        ends_.row(static_cast<Index>(k)) = view.x->row(edges[k].second);
+      }
+      renderer_.draw_segments(starts_, ends_, render::colours::relaxed, 2.0);
+    }
+    const double radius = std::max(view.particle_radius, view.min_particle_pixels * camera_.world_per_pixel(renderer_.height()));
+    renderer_.draw_particles(*view.x, radius, render::colours::particle);
+    const render::Image& image = renderer_.end_frame();
+    output_.push(image, due, renderer_.last_frame_milliseconds());
+  }
+
+  /// Waits for the encoder and returns the timings for summary.json (FrameOutput::finish).
+  io::Json finish(double run_seconds) { return output_.finish(run_seconds); }
+
+ private:
   void aim(const SceneView2D& view) {
     const Matrix2& x = *view.x;
     if (plan_.follow_x) {
@@ -246,10 +270,7 @@ class FrameRecorder {
   }
 
   render::Renderer<2> renderer_;
-  render::FrameClock clock_;
-  std::optional<render::FrameSink> sink_;    ///< PNG frames, or
-  std::optional<render::VideoSink> video_;   ///< --video
-  double draw_milliseconds_ = 0.0, wait_milliseconds_ = 0.0;  ///< --video: drawing, and writing to ffmpeg
+  FrameOutput output_;
   CameraPlan2D plan_;
   render::Camera2D camera_;
   bool seen_ = false;

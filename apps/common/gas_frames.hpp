@@ -22,7 +22,7 @@ class GasFrameRecorder {
  public:
   /// Frames of a gas whose box starts with side `unit` [m]; spheres drawn radius_scale times larger.
   GasFrameRecorder(const FrameOptions& options, const std::filesystem::path& directory, double unit, double radius_scale)
-      : renderer_(renderer_settings(options)), sink_(make_frame_directory(directory)), unit_(unit), radius_scale_(radius_scale) {
+      : renderer_(renderer_settings(options)), output_(options, directory), unit_(unit), radius_scale_(radius_scale) {
     camera_.target = Vector3::Zero();
     camera_.eye = Vector3(1.1, -2.0, 0.9);
     camera_.up = Vector3(0.0, 0.0, 1.0);
@@ -57,26 +57,19 @@ class GasFrameRecorder {
     renderer_.begin_frame(camera_);
     renderer_.draw_segments(edges_from_, edges_to_, render::colours::obstacle, 2.0);
     renderer_.draw_particles(x_, radius_scale_ * gas.radius() / unit_, render::Colour{200, 95, 45});
-    const render::Image& image = renderer_.end_frame();
-    sink_.push(image, renderer_.last_frame_milliseconds());
+    output_.push(renderer_.end_frame(), 1, renderer_.last_frame_milliseconds());
   }
 
   /// Waits for the encoder; timings for summary.json.
-  io::Json finish() {
-    sink_.finish();
-    const auto t = sink_.timings();
-    io::Json j = io::Json::object();
-    j["directory"] = sink_.directory();
-    j["frames"] = static_cast<long>(t.frames);
+  io::Json finish(double run_seconds) {
+    io::Json j = output_.finish(run_seconds);
     j["sphere_radius_drawn_times_true"] = radius_scale_;
-    j["draw_ms_per_frame"] = t.draw_per_frame();
-    j["encode_ms_per_frame"] = t.encode_per_frame();
     return j;
   }
 
  private:
   render::Renderer<3> renderer_;
-  render::FrameSink sink_;
+  FrameOutput output_;
   render::Camera3D camera_;
   double unit_;
   double radius_scale_;
@@ -92,7 +85,7 @@ class GasFrameRecorder {
     throw std::logic_error("GasFrameRecorder: this build has no rendering");
   }
   void draw(const event_driven::HardSphereGas<3>&) {}
-  io::Json finish() { return io::Json(); }
+  io::Json finish(double) { return io::Json(); }
 };
 
 #endif
