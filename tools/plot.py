@@ -3,7 +3,7 @@
 
 Usage: tools/plot.py OUT_DIR [--to FIG_DIR] [--format png|pdf]
 
-OUT_DIR is a folder written by ex1_random, ex2_spring, ex3_micro or ex4_macro; the app is taken
+OUT_DIR is a folder written by ex1_random, ex2_spring, ex3_micro, ex4_macro or bonus1_slide3d; the app is taken
 from summary.json's "app" key and the parts drawn are the ones its "results" hold. Columns are
 found by the names in the CSV headers ("t [time],E_k [energy],..."), never by position, and every
 axis carries the unit given there. Figures go to FIG_DIR (default OUT_DIR/plots).
@@ -514,7 +514,33 @@ def draw_ex4(figs, summary):
                    "Exercise 4 %s), macroscopic, %s" % (k, what[k]))
 
 
-DRAWERS = {"ex1_random": draw_ex1, "ex2_spring": draw_ex2, "ex3_micro": draw_ex3, "ex4_macro": draw_ex4}
+def draw_bonus1(figs, summary):
+    """bonus1_slide3d: a single 3D slide like ex3/ex4, or the sweep's mu per floor."""
+    results = summary.get("results", {})
+    floor = summary.get("floor", "spheres")
+    if results.get("mode") == "sweep":
+        csv = results.get("csv", "sweep.csv")
+        table = need(figs.out_dir, [csv])[csv]
+        fig, ax = plt.subplots()
+        ax.plot(table["v0"], table["mu"], "o", color="tab:blue", alpha=0.4, ms=4, label="one floor (seed)")
+        by = results.get("by_v0", [])
+        ax.errorbar([e["v0"] for e in by], [e["mu_mean"] for e in by], yerr=[e["mu_mean_error"] for e in by],
+                    fmt="s", color="black", capsize=4, label="mean $\\pm$ its standard error")
+        ax.set_xlabel(axis_label(table, "v0", "initial velocity $v_0$"))
+        ax.set_ylabel(axis_label(table, "mu", "friction coefficient $\\mu$"))
+        ax.set_ylim(0, None)
+        ax.set_title("Bonus exercise 1: friction coefficient of the 3D object on %s" % floor)
+        ax.legend(loc="best", fontsize=8)
+        figs.save(fig, "bonus1_mu_sweep")
+        return
+    csv = results.get("csv", "slide3d.csv")
+    table = need(figs.out_dir, [csv])[csv]
+    draw_slide(figs, table, results, slide_settings(summary, results), "bonus1",
+               "Bonus exercise 1 (3D object on %s)" % floor)
+
+
+DRAWERS = {"ex1_random": draw_ex1, "ex2_spring": draw_ex2, "ex3_micro": draw_ex3, "ex4_macro": draw_ex4,
+           "bonus1_slide3d": draw_bonus1}
 
 
 def main(argv=None):
