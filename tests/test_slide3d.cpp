@@ -389,6 +389,10 @@ TEST_CASE("The end of the decelerating phase is found, and a straight line has n
   const auto q = analysis::split_sliding_phases(t, line, 0.0);
   CHECK_FALSE(q.creeping);
   CHECK(q.t_break == t.back());
+  // A flat tail at 4 of the 5 it started with is a pause between reflections, not a creep.
+  std::vector<double> fast;
+  for (double x : t) fast.push_back(x < 2.0 ? 5.0 - 0.5 * x : 4.0);
+  CHECK_FALSE(analysis::split_sliding_phases(t, fast, 0.0).creeping);
 }
 
 TEST_CASE("An interrupted sweep counts only the runs that finished and draws no conclusion", "[sliding][sweep]") {

@@ -17,10 +17,12 @@
 #include <springs/forces/random_force.hpp>
 #include <springs/colliders/collider_set.hpp>
 #include <springs/colliders/circle_surface.hpp>
+#include <springs/colliders/sphere_floor.hpp>
 #include <springs/model.hpp>
 #include <springs/integrators/integrator.hpp>
 #include <springs/simulation.hpp>
 #include <springs/stability.hpp>
+#include <springs/time_step.hpp>
 #include <springs/interrupt.hpp>
 #include <springs/io/csv_writer.hpp>
 #include <springs/io/json.hpp>
@@ -31,3 +33,5 @@
 #include <springs/scenes/three_particles.hpp>
 #include <springs/scenes/lattice.hpp>
 #include <springs/scenes/sliding_object.hpp>
+#include <springs/experiments/slide.hpp>
+#include <springs/experiments/slide_sweep.hpp>

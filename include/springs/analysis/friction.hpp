@@ -169,6 +169,7 @@ struct PhaseCriteria {
   long min_points = 20;           ///< each phase has at least this many samples
   double min_tail_share = 0.1;    ///< the creep lasts at least this share of the whole [1]
   double max_slope_ratio = 0.5;   ///< the creep's |slope| is below this share of the deceleration's [1]
+  double max_speed_share = 0.3;   ///< the creep's mean |speed| is below this share of the speed at t_begin [1]
 };
 
 /// The sliding phase split into the deceleration that friction answers for and a slow creep after
@@ -189,8 +190,10 @@ struct SlidingPhases {
 /// are split at every index m into two straight lines (least squares each, O(1) per split from
 /// prefix sums, so O(n) in all) and the split with the smallest total squared residual wins. It
 /// is a creep when the second line is nearly flat, |b_2| < max_slope_ratio |b_1| with b_1 < 0,
-/// and lasts at least min_tail_share of the whole; otherwise the whole range is one deceleration
-/// (on a straight line the best split gives b_2 ~ b_1, far from the ratio).
+/// slow, its mean speed below max_speed_share of the speed at t_begin, and lasts at least
+/// min_tail_share of the whole; otherwise the whole range is one deceleration (on a straight line
+/// the best split gives b_2 ~ b_1, far from the ratio; a short slide that falls in steps over a
+/// few reflections may give a flat tail, but a fast one).
 inline SlidingPhases split_sliding_phases(const std::vector<double>& t, const std::vector<double>& v, double t_begin,
                                           const PhaseCriteria& c = {}) {
   SlidingPhases p;
@@ -234,13 +237,15 @@ inline SlidingPhases split_sliding_phases(const std::vector<double>& t, const st
   line(0, split, b1);
   line(split, n, b2);
   const double tail = p.t_end - t[first + split];
-  if (b1 < 0.0 && std::abs(b2) < c.max_slope_ratio * std::abs(b1) && tail >= c.min_tail_share * (p.t_end - p.t_begin)) {
+  const double tail_speed = (sy[n] - sy[split]) / static_cast<double>(n - split);
+  if (b1 < 0.0 && std::abs(b2) < c.max_slope_ratio * std::abs(b1) && tail >= c.min_tail_share * (p.t_end - p.t_begin) &&
+      std::abs(tail_speed) < c.max_speed_share * std::abs(v[first])) {
     p.creeping = true;
     p.t_break = t[first + split - 1];
     p.deceleration_slope = b1;
     p.creep_slope = b2;
     p.creep_duration = tail;
-    p.creep_mean_speed = (sy[n] - sy[split]) / static_cast<double>(n - split);
+    p.creep_mean_speed = tail_speed;
   } else {
     p.t_break = p.t_end;
     line(0, n, p.deceleration_slope);
