@@ -480,7 +480,7 @@ def draw_ex3(figs, summary):
         table = need(figs.out_dir, [csv])[csv]
         fig, ax = plt.subplots()
         ax.plot(table["v0"], table["mu"], "o", color="tab:blue", alpha=0.4, ms=4, label="one surface (seed)")
-        by = results.get("by_v0", [])
+        by = [e for e in results.get("by_v0", []) if "mu_mean" in e]  # a partial sweep may miss speeds
         if by:
             ax.errorbar([e["v0"] for e in by], [e["mu_mean"] for e in by], yerr=[e["mu_mean_error"] for e in by],
                         fmt="s", color="black", capsize=4, label="mean $\\pm$ its standard error")
@@ -523,7 +523,7 @@ def draw_bonus1(figs, summary):
         table = need(figs.out_dir, [csv])[csv]
         fig, ax = plt.subplots()
         ax.plot(table["v0"], table["mu"], "o", color="tab:blue", alpha=0.4, ms=4, label="one floor (seed)")
-        by = results.get("by_v0", [])
+        by = [e for e in results.get("by_v0", []) if "mu_mean" in e]  # a partial sweep may miss speeds
         ax.errorbar([e["v0"] for e in by], [e["mu_mean"] for e in by], yerr=[e["mu_mean_error"] for e in by],
                     fmt="s", color="black", capsize=4, label="mean $\\pm$ its standard error")
         ax.set_xlabel(axis_label(table, "v0", "initial velocity $v_0$"))

@@ -292,6 +292,11 @@ int slide_sweep_main(const scenes::SlidingObjectDefinition& d, const experiments
     io::Json j = io::Json::object();
     j["v0"] = g.v0;
     j["runs"] = g.runs;
+    if (g.runs == 0) {  // interrupted before any run of this speed finished: no statistics
+      groups.push_back(j);
+      std::cout << "  v0 = " << g.v0 << ": no finished run\n";
+      continue;
+    }
     j["mu_mean"] = g.mu_mean;
     j["mu_sd"] = g.mu_sd;
     j["mu_mean_error"] = g.mu_mean_error;
