@@ -18,10 +18,12 @@
 #include <springs/colliders/collider_set.hpp>
 #include <springs/colliders/circle_surface.hpp>
 #include <springs/colliders/marble_contact.hpp>
+#include <springs/colliders/sphere_floor.hpp>
 #include <springs/model.hpp>
 #include <springs/integrators/integrator.hpp>
 #include <springs/simulation.hpp>
 #include <springs/stability.hpp>
+#include <springs/time_step.hpp>
 #include <springs/interrupt.hpp>
 #include <springs/io/csv_writer.hpp>
 #include <springs/io/json.hpp>
@@ -41,3 +43,5 @@
 #include <springs/experiments/gas.hpp>
 #include <springs/scenes/net.hpp>
 #include <springs/experiments/marble_drop.hpp>
+#include <springs/experiments/slide.hpp>
+#include <springs/experiments/slide_sweep.hpp>
