@@ -4,9 +4,9 @@
 
 #include "common/app.hpp"
 #include "common/frames.hpp"
-#include "common/time_step.hpp"
 
 #include <springs/experiments/marble_drop.hpp>
+#include <springs/time_step.hpp>
 #include <springs/io/csv_writer.hpp>
 #include <springs/stability.hpp>
 
@@ -149,27 +149,30 @@ int main(int argc, char** argv) {
     settings.sample_interval = o.sample_interval;
     auto scene = experiments::make_marble_drop(d, settings);
     const auto est = estimate_stability(scene.model.system, scene.net.springs);
-    auto step = app::resolve_time_step(o.dt, kind, est, o.force, 1e-3);
+    TimeStepRequest request;  // --dt (or auto), no substeps, --force
+    request.dt = o.dt.value;
+    request.automatic = o.dt.automatic;
+    request.force = o.force;
+    request.fallback = 1e-3;
+    auto step = plan_time_step(kind, est, request);
     const double contact_auto = experiments::tunnelling_time_step(d);        // 1 % of R per step
     const double contact_limit = experiments::tunnelling_time_step(d, 0.1);  // 10 % of R per step
-    if (step.automatic && o.dt.value > contact_auto) {
-      o.dt.value = contact_auto;
-      step.dt = contact_auto;
-    } else if (!step.automatic && o.dt.value > contact_limit && !o.force) {
+    if (step.automatic && step.dt > contact_auto) {
+      step.dt = step.dt_used = contact_auto;
+    } else if (!step.automatic && step.dt > contact_limit && !o.force) {
       std::ostringstream msg;
       msg << "--dt " << o.dt.value << " lets the first impact (speed " << std::sqrt(2.0 * d.g * d.drop_height)
           << ") close more than 10 % of the marble radius per step (limit " << contact_limit
           << "), so net particles could pass through the marble; use --dt auto, a smaller --dt, or --force";
       throw app::UsageError(msg.str());
     }
-    settings.dt = o.dt.value;
-    std::cout << app::time_step_report(step) << "; no-tunnelling dt <= " << contact_limit << " (auto "
+    o.dt.value = settings.dt = step.dt;  // summary.json: the dt used
+    std::cout << time_step_report(step) << "; no-tunnelling dt <= " << contact_limit << " (auto "
               << contact_auto << ")\n";
 
     const auto out = app::make_output_dir(o.out);
     Json summary = app::summary_head("bonus2_marble", p);
-    summary["stability"] = app::time_step_json(step);
-    summary["stability"]["dt"] = settings.dt;
+    summary["stability"] = time_step_json(step);
     summary["stability"]["no_tunnelling_dt_limit"] = contact_limit;
     summary["stability"]["no_tunnelling_dt_auto"] = contact_auto;
     summary["settings"] = settings_json(d);

@@ -186,6 +186,8 @@ springs_app_test(NAME bonus1.unstable_refused APP bonus1_slide3d ARGS --ks 1000 
 if(SPRINGS_HAVE_RENDER)
   springs_app_test(NAME frames.bonus1 APP bonus1_slide3d ARGS --t-end 0.2 --frames --size 160x90
     CHECKS "s['results']['frames']['frames'] >= 12")
+endif()
+
 # ---- bonus3_gas -----------------------------------------------------------------------------------
 # (a) The wall pressure over its block error must match the hard-sphere law with the walls' cut of
 # the pair term (exact to ~1e-4 at eta = 0.0067, see tests/test_gas_experiment.cpp) within 4
@@ -224,6 +226,8 @@ if(SPRINGS_HAVE_RENDER)
   # the frames are 3.3 ps apart: t = 0, 3.3 ps, ..., 19 of them.
   springs_app_test(NAME bonus3.frames APP bonus3_gas ARGS --part b --wall-speed 300 --frames --size 160x120 --playback-speed 1e-10
     CHECKS "s['results']['b']['frames']['frames'] == 19")
+endif()
+
 # ---- bonus2_marble --------------------------------------------------------------------------------
 # The default drop cut to 3 s (the first bounces; 2.5 s of wall time at most on a shared machine):
 # the momentum ledger closes to round-off (1e-9 of M g t, far above the ~1e-12 it reaches), the
