@@ -1,15 +1,21 @@
-// Output formats: CSV header and rows, JSON summaries, number formatting; the seeded generator.
+// Output files: CSV header and rows, checked and atomic writes, number formatting; the seeded generator.
 #include <springs/io/csv_writer.hpp>
-#include <springs/io/json.hpp>
+#include <springs/io/output_file.hpp>
 #include <springs/random.hpp>
 #include <springs/version.hpp>
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 using namespace springs;
 using Catch::Matchers::Contains;
@@ -36,7 +42,7 @@ TEST_CASE("CSV: a header with units, one exact row per call, complete after clos
   // Shortest round-trip formatting: 1/3 reads back as the same double.
   CHECK(slurp(path) == "t [time],E_tot [energy]\n0,3.2\n0.1,0.3333333333333333\n");
   std::remove(path.c_str());
-  CHECK_THROWS_WITH(io::CsvWriter("/nonexistent-dir/x.csv", {"a"}), Contains("cannot open /nonexistent-dir/x.csv"));
+  CHECK_THROWS_WITH(io::CsvWriter("/nonexistent-dir/x.csv", {"a"}), Contains("cannot open /nonexistent-dir/x.csv: No such file or directory"));
 }
 
 TEST_CASE("CSV rows written before a failure stay on disk", "[io][csv]") {
@@ -51,30 +57,57 @@ TEST_CASE("CSV rows written before a failure stay on disk", "[io][csv]") {
   std::remove(path.c_str());
 }
 
-TEST_CASE("JSON: ordered members, nested values, exact numbers, null for non-finite", "[io][json]") {
-  io::Json j;
-  j["name"] = "ex2 \"spring\"";
-  j["dt"] = 0.001;
-  auto& r = j["results"];  // stays valid while members are added after it
-  j["later"] = true;
-  r["values"] = std::vector<double>{1.0, 0.5};
-  r["bad"] = std::nan("");
-  r["list"].push_back(io::Json::array()).push_back(nullptr);
-  CHECK(j.dump() ==
-        "{\n"
-        "  \"name\": \"ex2 \\\"spring\\\"\",\n"
-        "  \"dt\": 0.001,\n"
-        "  \"results\": {\n"
-        "    \"values\": [1, 0.5],\n"
-        "    \"bad\": null,\n"
-        "    \"list\": [\n"
-        "      [null]\n"
-        "    ]\n"
-        "  },\n"
-        "  \"later\": true\n"
-        "}\n");
-  CHECK(j.find("dt")->number() == 0.001);
-  CHECK(j.find("missing") == nullptr);
+TEST_CASE("CSV: a failed write (full disk) is an error naming the file and the reason", "[io][csv]") {
+  // /dev/full accepts open() and fails every write with ENOSPC.
+  io::CsvWriter csv;
+  CHECK_THROWS_WITH(csv.open("/dev/full", {"t [time]"}), Contains("cannot write /dev/full: No space left on device"));
+}
+
+TEST_CASE("CSV: a file-size limit cuts the file at the last whole row and is reported", "[io][csv]") {
+  // In a child process (the limit is per process): RLIMIT_FSIZE = 1000 bytes with SIGXFSZ
+  // ignored makes the write that crosses the limit fail with EFBIG. The writer must throw naming
+  // the file, and leave only whole rows: the file ends in a newline and every row has 2 fields.
+  const std::string path = "test_io_fsize.csv";
+  const pid_t child = fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    std::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{1000, 1000};
+    setrlimit(RLIMIT_FSIZE, &limit);
+    int code = 1;
+    try {
+      io::CsvWriter csv(path, {"t [time]", "x [length]"});
+      for (int i = 0; i < 100000; ++i) csv.row({i * 0.1, 1.0 / 3.0});
+      csv.close();
+    } catch (const std::runtime_error& e) {
+      code = std::string(e.what()).find("cannot write " + path + ": File too large") != std::string::npos ? 0 : 2;
+    }
+    _exit(code);
+  }
+  int status = 0;
+  REQUIRE(waitpid(child, &status, 0) == child);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+  const std::string text = slurp(path);
+  CHECK(text.size() <= 1000);
+  REQUIRE_FALSE(text.empty());
+  CHECK(text.back() == '\n');
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) CHECK(std::count(line.begin(), line.end(), ',') == 1);
+  std::remove(path.c_str());
+}
+
+TEST_CASE("write_file_atomically: all of the new text or the old file, no temporary left", "[io]") {
+  const std::string path = "test_io_atomic.json";
+  io::write_file_atomically(path, "{\"old\": 1}\n");
+  CHECK(slurp(path) == "{\"old\": 1}\n");
+  io::write_file_atomically(path, "{\"new\": 2}\n");
+  CHECK(slurp(path) == "{\"new\": 2}\n");
+  // A folder that does not exist: the error names the temporary file, the old file is untouched.
+  CHECK_THROWS_WITH(io::write_file_atomically("/nonexistent-dir/s.json", "x"),
+                    Contains("cannot open /nonexistent-dir/s.json.tmp-") && Contains("No such file or directory"));
+  std::remove(path.c_str());
 }
 
 TEST_CASE("Random: the same seed gives the same numbers, with the right distributions", "[random]") {

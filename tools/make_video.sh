@@ -29,6 +29,18 @@ if [[ "$frame_count" -eq 0 || ! -f "$frames_dir/frame_000000.png" ]]; then
   echo "make_video: no frames in '$frames_dir' (expected frame_000000.png, frame_000001.png, ...)" >&2
   exit 1
 fi
+# The frames must be frame_000000.png ... frame_<count-1>.png without a gap: ffmpeg would stop at
+# the first gap and encode fewer frames than are there, and a gap means the folder mixes runs or
+# lost frames. The highest number must then be count - 1.
+last=$(find "$frames_dir" -maxdepth 1 -name 'frame_[0-9][0-9][0-9][0-9][0-9][0-9].png' -printf '%f\n' | sort | tail -n 1)
+last_index=$((10#${last:6:6}))
+if [[ "$last_index" -ne $((frame_count - 1)) ]]; then
+  missing=$(comm -23 <(seq -f 'frame_%06g.png' 0 "$last_index") \
+                     <(find "$frames_dir" -maxdepth 1 -name 'frame_[0-9][0-9][0-9][0-9][0-9][0-9].png' -printf '%f\n' | sort) | head -n 1)
+  echo "make_video: '$frames_dir' has $frame_count frames numbered up to $last_index: the sequence has gaps" \
+       "(first missing: $missing); refusing to encode an incomplete or mixed sequence" >&2
+  exit 1
+fi
 
 # The scale filter rounds odd sizes down to even ones, which yuv420p needs.
 ffmpeg -hide_banner -loglevel error -y -framerate "$fps" -i "$frames_dir/frame_%06d.png" \

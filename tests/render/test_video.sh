@@ -43,4 +43,14 @@ mkdir -p "$work_dir/empty"
 if "$make_video" "$work_dir/empty" "$work_dir/empty.mp4" 2>/dev/null; then
   echo "FAIL: make_video.sh accepted a folder without frames"; status=1
 fi
+# A sequence with a gap (frame 4 missing: a lost frame, or two runs mixed) is refused, naming it.
+mkdir -p "$work_dir/gap"
+cp "$work_dir"/frames/frame_00000[0-9].png "$work_dir/gap/"
+rm "$work_dir/gap/frame_000004.png"
+if message=$("$make_video" "$work_dir/gap" "$work_dir/gap.mp4" 2>&1); then
+  echo "FAIL: make_video.sh accepted a sequence with a gap"; status=1
+elif [[ "$message" != *"first missing: frame_000004.png"* ]]; then
+  echo "FAIL: the gap message does not name frame_000004.png: $message"; status=1
+fi
+if [[ -e "$work_dir/gap.mp4" ]]; then echo "FAIL: make_video.sh wrote a video of a sequence with a gap"; status=1; fi
 exit $status

@@ -115,10 +115,18 @@ inline void write_png(const std::string& path, const Image& image,
     throw std::runtime_error("write_png: cannot open '" + path + "' for writing: " + std::strerror(errno));
   }
   detail::PngErrorMessage error;
+  errno = 0;
   const bool encoded = detail::encode_png(file, image, compression_level, error);
+  const int encode_errno = errno;
   const bool closed = std::fclose(file) == 0;
-  if (!encoded) throw std::runtime_error("write_png: cannot encode '" + path + "': " + error.text);
-  if (!closed) throw std::runtime_error("write_png: cannot finish writing '" + path + "': " + std::strerror(errno));
+  const int close_errno = errno;
+  // A frame that could not be written whole is removed, so that no truncated PNG is left behind.
+  if (!encoded || !closed) std::remove(path.c_str());
+  if (!encoded) {
+    throw std::runtime_error("write_png: cannot encode '" + path + "': " + error.text +
+                             (encode_errno != 0 ? std::string(": ") + std::strerror(encode_errno) : std::string()));
+  }
+  if (!closed) throw std::runtime_error("write_png: cannot finish writing '" + path + "': " + std::strerror(close_errno));
 }
 
 /// Reads the PNG at `path` as 8-bit RGB. Throws std::runtime_error naming the path if the file
