@@ -1,45 +1,36 @@
 #pragma once
 /// \file simulation.hpp
 /// The step loop: start, then step N times, calling an observer every K steps, stopping on a
-/// non-finite state, an observer's request or Ctrl-C.
+/// non-finite state, runaway energy, an observer's request or a signal (Ctrl-C, SIGTERM, SIGHUP).
 
+#include <springs/energy_guard.hpp>
+#include <springs/forces/force_set.hpp>
 #include <springs/interrupt.hpp>
 #include <springs/particle_system.hpp>
+#include <springs/simulation_error.hpp>
 
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 
 namespace springs {
-
-/// A run that cannot go on: the state stopped being finite, or the energy ran away.
-/// Names the step, the time and (where known) the particle, and says the likely cause.
-class SimulationError : public std::runtime_error {
- public:
-  SimulationError(long step, double time, Index particle, const std::string& what)
-      : std::runtime_error(what), step_(step), time_(time), particle_(particle) {}
-  long step() const { return step_; }
-  double time() const { return time_; }
-  Index particle() const { return particle_; }  ///< -1 when no single particle is to blame
-
- private:
-  long step_;
-  double time_;
-  Index particle_;
-};
 
 struct RunSettings {
   double dt = 1e-3;              ///< time step [time]
   long steps = 1000;             ///< number of steps to take
   long sample_every = 1;         ///< call the observer every this many steps (and at the end)
   double stability_limit = 0.0;  ///< estimated largest stable dt [time], for error messages; 0 = unknown
+  long energy_check_every = 64;  ///< EnergyGuard check every this many steps (and at the last); 0 = never
+  double energy_growth_limit = 10.0;  ///< EnergyGuard's growth_limit [1]
 };
 
 enum class RunStatus {
   completed,    ///< all steps taken
   stopped,      ///< the observer asked to stop (e.g. the object left the surface)
-  interrupted,  ///< SIGINT/SIGTERM
+  interrupted,  ///< SIGINT, SIGTERM or SIGHUP
 };
 
 inline const char* run_status_name(RunStatus s) {
@@ -57,22 +48,6 @@ struct RunResult {
   double time = 0.0;  ///< simulated time reached [time]
 };
 
-/// The likely cause of a blow-up at time step dt, for messages.
-inline std::string blow_up_cause(double dt, double stability_limit) {
-  std::ostringstream msg;
-  if (stability_limit > 0.0 && dt > stability_limit) {
-    msg << "dt = " << dt << " is above the estimated stability limit " << stability_limit
-        << "; use a smaller --dt (or --dt auto)";
-  } else if (stability_limit > 0.0) {
-    msg << "dt = " << dt << " is below the estimated stability limit " << stability_limit
-        << ", so look for a spring of zero length, a collision pushing particles too far, or a force "
-           "that grows without bound";
-  } else {
-    msg << "most often dt is above the stability limit; try a smaller --dt";
-  }
-  return msg.str();
-}
-
 /// Throws SimulationError if any position or velocity is NaN or infinite.
 template <int Dim>
 void check_finite(const ParticleSystem<Dim>& s, long step, double time, double dt, double stability_limit) {
@@ -84,17 +59,55 @@ void check_finite(const ParticleSystem<Dim>& s, long step, double time, double d
   throw SimulationError(step, time, bad, msg.str());
 }
 
+namespace detail {
+template <class M, class = void>
+struct has_energies : std::false_type {};
+template <class M>
+struct has_energies<M, std::void_t<decltype(std::declval<const M&>().energies(std::declval<const M&>().system.v))>>
+    : std::true_type {};
+
+}  // namespace detail
+
 /// Runs `integrator` on `model` for settings.steps steps of settings.dt.
 /// `observe(step, time)` is called after start (step 0), every sample_every steps and after the
 /// last step; it returns false to stop the run. Observers run outside the step itself, so their
 /// cost scales with the sampling rate, not with dt. Throws SimulationError on a non-finite state
-/// (checked every step); whatever the observer wrote before stays written.
+/// (checked every step) and on runaway energy (EnergyGuard, every energy_check_every steps and
+/// when the run ends, for
+/// every model with energies(); the velocity is the integrator's stored one, at most half a step
+/// off, which the guard's factor-10 margin absorbs). The driving work W(t) of the guard's bound
+/// adds F_max * sum_{i,d} |v_id| * (time since the last check) at each check, with F_max the
+/// driving terms' driving_force_bound() per component (the power F . v is at most that sum). Whatever the observer wrote before stays written.
 template <class M, class I, class Observer>
 RunResult run(M& model, I& integrator, const RunSettings& settings, Observer&& observe) {
   RunResult result;
   const double dt = settings.dt;
   integrator.start(model, dt);
   check_finite(model.system, 0, 0.0, dt, settings.stability_limit);
+  constexpr bool guarded = detail::has_energies<M>::value;
+  const long check_every = settings.energy_check_every;
+  const double driving_force = term_driving_force_bound(model.forces);
+  EnergyGuard guard(Energies{}, dt, settings.stability_limit, settings.energy_growth_limit);
+  double last_check_time = 0.0;
+  if constexpr (guarded) {
+    if (check_every > 0) {
+      guard = EnergyGuard(model.energies(model.system.v), dt, settings.stability_limit, settings.energy_growth_limit);
+      guard.check(0, 0.0, model.energies(model.system.v));
+    }
+  }
+  // At every check_every-th step and whenever the run ends (last step, observer's stop, signal):
+  // a run that went wrong never ends as completed, stopped or interrupted.
+  const auto check_energy = [&](long n, double t, bool last = false) {
+    if constexpr (guarded) {
+      if (check_every > 0 && (last || n % check_every == 0 || n == settings.steps)) {
+        if (driving_force > 0.0) {
+          guard.add_driving_work(driving_force * model.system.v.cwiseAbs().sum() * (t - last_check_time));
+        }
+        last_check_time = t;
+        guard.check(n, t, model.energies(model.system.v));
+      }
+    }
+  };
   if (!observe(0L, 0.0)) {
     result.status = RunStatus::stopped;
     return result;
@@ -104,16 +117,19 @@ RunResult run(M& model, I& integrator, const RunSettings& settings, Observer&& o
     integrator.step(model, dt);
     const double t = static_cast<double>(n) * dt;
     check_finite(model.system, n, t, dt, settings.stability_limit);
+    check_energy(n, t);
     result.steps = n;
     result.time = t;
     if (n % every == 0 || n == settings.steps) {
       if (!observe(n, t)) {
+        check_energy(n, t, true);
         result.status = RunStatus::stopped;
         return result;
       }
     }
     if (interrupt_requested()) {
       if (n % every != 0 && n != settings.steps) observe(n, t);
+      check_energy(n, t, true);
       result.status = RunStatus::interrupted;
       return result;
     }

@@ -20,10 +20,11 @@
 #include <springs/model.hpp>
 #include <springs/integrators/integrator.hpp>
 #include <springs/simulation.hpp>
+#include <springs/simulation_error.hpp>
 #include <springs/stability.hpp>
 #include <springs/interrupt.hpp>
 #include <springs/io/csv_writer.hpp>
-#include <springs/io/json.hpp>
+#include <springs/io/output_file.hpp>
 #include <springs/analysis/oscillation.hpp>
 #include <springs/analysis/rotating_spring.hpp>
 #include <springs/analysis/friction.hpp>

@@ -6,6 +6,9 @@
 #include <springs/particle_system.hpp>
 #include <springs/random.hpp>
 
+#include <algorithm>
+#include <cmath>
+
 namespace springs {
 
 /// Which numbers `rand` stands for in F = 0.5*(0.5 - rand(NP,2)) - 0.1*V (section 3.1).
@@ -34,6 +37,16 @@ struct RandomForce {
 
   template <int Dim>
   void add_energy(const ParticleSystem<Dim>&, Energies&) const {}
+
+  /// The largest |amplitude (offset - xi)| of one component [force]: uniform xi in [0, 1) gives
+  /// amplitude max(|offset|, |offset - 1|); a normal xi is unbounded, and 8 standard deviations
+  /// (exceeded with probability 1e-15 per draw) stand for its range. The energy guard's bound.
+  double driving_force_bound() const {
+    const double reach = distribution == RandomDistribution::uniform
+                             ? std::max(std::abs(offset), std::abs(offset - 1.0))
+                             : std::abs(offset) + 8.0;
+    return std::abs(amplitude) * reach;
+  }
 };
 
 }  // namespace springs
