@@ -1,10 +1,13 @@
 find_package(CLI11 CONFIG REQUIRED)
 find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
-# What every app links: the library, CLI11 and toml++ (apps/common is header-only app support).
+# What every app links: the library, CLI11, toml++ and nlohmann-json (the summaries; the library
+# itself stays Eigen-only). apps/common is header-only app support.
 add_library(springs_app_support INTERFACE)
 target_include_directories(springs_app_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(springs_app_support INTERFACE springs::springs CLI11::CLI11 tomlplusplus::tomlplusplus)
+target_link_libraries(springs_app_support INTERFACE springs::springs CLI11::CLI11 tomlplusplus::tomlplusplus
+                      nlohmann_json::nlohmann_json)
 target_compile_definitions(springs_app_support INTERFACE SPRINGS_APP_VERSION="${PROJECT_VERSION}")
 if(SPRINGS_HAVE_RENDER)
   target_link_libraries(springs_app_support INTERFACE springs::render)

@@ -19,7 +19,7 @@
 
 using namespace springs;
 using springs::io::CsvWriter;
-using springs::io::Json;
+using springs::app::Json;
 
 namespace {
 
@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
     p.add("drag", d.scene.drag, "linear drag coefficient", "mass/time", app::Range::non_negative());
     p.add("distribution", d.distribution, "what rand draws", {"uniform", "normal"});
     p.add_time_step("dt", d.dt, "time step", "time", app::Range::positive(10.0));
-    p.add("steps", d.steps, "number of time steps", "steps", app::Range::closed(1, 1e9));
+    p.add("steps", d.steps, "number of time steps", "steps", app::Range::closed(2, 1e9));
     p.add("sample-every", d.sample_every, "write a CSV row every this many steps", "steps", app::Range::closed(1, 1e9));
     p.add("integrator", d.integrator, "integrator", integrator_names());
     p.add_flag("force", d.force, "run even with --dt above the integrator's stability limit");
@@ -127,8 +127,9 @@ int main(int argc, char** argv) {
       });
     } catch (const SimulationError& e) {
       csv.close();
+      if (frames) frames->finish(0.0);
       app::record_failure(summary, e);
-      summary.save((out / "summary.json").string());
+      app::save_summary(out, summary);
       throw;
     }
     csv.close();
@@ -140,8 +141,8 @@ int main(int argc, char** argv) {
     const double mean_force = d.scene.amplitude * (d.scene.offset - (uniform ? 0.5 : 0.0));
     const double mean_vx = count ? sum_vx / count : 0.0, mean_vy = count ? sum_vy / count : 0.0;
     const double var_measured = count ? (sum_v2 / count - mean_vx * mean_vx - mean_vy * mean_vy) / 2.0 : 0.0;
-    Json& r = summary["results"];
     app::record_status(summary, result);
+    Json r = Json::object();
     r["csv"] = "ex1_positions.csv";
     r["final_positions"] = std::vector<double>(model.system.x.data(), model.system.x.data() + model.system.x.size());
     r["displacement_rms"] = std::sqrt((model.system.x - x0).rowwise().squaredNorm().mean());
@@ -155,17 +156,18 @@ int main(int argc, char** argv) {
     }
     std::ostringstream a;
     a << "Three particles random-walk under the " << d.distribution << " random force and drag: rms displacement "
-      << r["displacement_rms"].number() << " after " << result.time << " time units. Over the second half the "
+      << r["displacement_rms"].get<double>() << " after " << result.time << " time units. Over the second half the "
       << "velocity variance per component is " << var_measured;
     if (d.scene.drag > 0) {
-      a << " against " << r["velocity_variance_stationary"].number()
+      a << " against " << r["velocity_variance_stationary"].get<double>()
         << " for the stationary state of the leap-frog kick with drag (a discrete Ornstein-Uhlenbeck process)";
     }
     a << "; the mean velocity is (" << mean_vx << ", " << mean_vy << "), expected drift " << mean_force / d.scene.drag
       << " per component.";
     r["answer"] = a.str();
+    summary["results"] = r;
     std::cout << a.str() << "\n";
-    summary.save((out / "summary.json").string());
+    app::save_summary(out, summary);
     std::cout << "wrote " << (out / "summary.json").string() << "\n";
     return result.status == RunStatus::interrupted ? app::exit_interrupted : app::exit_ok;
   });

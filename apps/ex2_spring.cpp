@@ -9,7 +9,6 @@
 
 #include <springs/analysis/oscillation.hpp>
 #include <springs/analysis/rotating_spring.hpp>
-#include <springs/energy_guard.hpp>
 #include <springs/integrators/integrator.hpp>
 #include <springs/io/csv_writer.hpp>
 #include <springs/scenes/two_body.hpp>
@@ -26,7 +25,7 @@
 
 using namespace springs;
 using springs::io::CsvWriter;
-using springs::io::Json;
+using springs::app::Json;
 
 namespace {
 
@@ -51,8 +50,14 @@ struct Ex2Definition {
 };
 
 /// Part c's time steps, each in (0, 1).
+const app::Range decay_dt_range{0.0, 1.0, true, true};
 std::vector<double> decay_time_steps(const Ex2Definition& d) {
-  return app::parse_number_list(d.decay_dts, "decay-dts", {0.0, 1.0, true, true});
+  return app::parse_number_list(d.decay_dts, "decay-dts", decay_dt_range);
+}
+
+/// Part c runs for t_end or 1.5 times the analytic decay time, whichever is longer [time].
+double part_c_duration(const Ex2Definition& d) {
+  return std::max(d.t_end, 1.5 * analysis::damped_spring_decay_time(d.body.mass, d.damped_kd, d.fraction));
 }
 
 /// Frames of one part's time series in OUT/frames_<part>, or none without --frames.
@@ -65,8 +70,8 @@ std::unique_ptr<app::FrameRecorder> part_frames(const Ex2Definition& d, const st
 }
 
 /// Runs the two-body system with `kind` and calls sample(t, model, v_n) every `every` steps.
-/// The energy is checked at every sample: the system is closed, so runaway growth means the
-/// integrator is unstable at this dt (EnergyGuard), and the run stops with SimulationError.
+/// run() checks the energy (EnergyGuard): the system is closed, so runaway growth means the
+/// integrator is unstable at this dt, and the run stops with SimulationError.
 template <class Sample>
 RunResult simulate(const scenes::TwoBodyDefinition& body, IntegratorKind kind, double dt, double t_end, long every,
                    Sample&& sample, app::FrameRecorder* frames = nullptr) {
@@ -75,16 +80,14 @@ RunResult simulate(const scenes::TwoBodyDefinition& body, IntegratorKind kind, d
     const auto est = estimate_stability(model.system, model.forces.get<SpringForce>().springs);
     RunSettings rs;
     rs.dt = dt;
-    rs.steps = static_cast<long>(std::llround(t_end / dt));
+    rs.steps = app::step_count(t_end, dt, "--t-end");
     rs.sample_every = every;
     rs.stability_limit = stable_time_step<decltype(integrator)>(est.omega_max, est.damping_rate);
-    const EnergyGuard guard(model.energies(model.system.v), dt, rs.stability_limit);
     app::SceneView2D view;
     view.x = &model.system.x;
     view.springs = &model.forces.template get<SpringForce>().springs;
     view.particle_radius = 0.06 * body.rest_length;
-    const RunResult r = run_synchronized(model, integrator, rs, [&](long n, double t, const Matrix2& v) {
-      guard.check(n, t, model.energies(v));
+    const RunResult r = run_synchronized(model, integrator, rs, [&](long, double t, const Matrix2& v) {
       sample(t, model, v);
       if (frames) frames->capture(t, view);
       return true;
@@ -120,6 +123,7 @@ Json part_a(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
       csv.row({time, x(0, 0), x(0, 1), x(1, 0), x(1, 1), len.back()});
     }
   }, frames.get());
+  csv.close();
   const auto extrema = analysis::find_extrema(t, len);
   const double period = analysis::mean_period(extrema);
   const double analytic = scenes::two_body_period(d.body);
@@ -134,8 +138,8 @@ Json part_a(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
   std::ostringstream a;
   a << "The particles, released at rest with the spring stretched by " << d.body.separation - d.body.rest_length
     << ", oscillate symmetrically about their fixed centre of mass (x = " << x_cm0
-    << ", drift " << x_cm_drift << "): the length swings between " << j["length_min"].number() << " and "
-    << j["length_max"].number() << " with period " << period << " (analytic 2 pi / sqrt(2 ks/m) = " << analytic << ").";
+    << ", drift " << x_cm_drift << "): the length swings between " << j["length_min"].get<double>() << " and "
+    << j["length_max"].get<double>() << " with period " << period << " (analytic 2 pi / sqrt(2 ks/m) = " << analytic << ").";
   j["answer"] = a.str();
   std::cout << "(a) " << a.str() << "\n";
   return j;
@@ -180,6 +184,7 @@ Json dt_sweep(const Ex2Definition& d, IntegratorKind kind, const std::filesystem
   }
   Json j;
   j["csv"] = "b_dt_sweep_" + name + ".csv";
+  csv.close();
   if (last_pass > 0.0 && first_fail > 0.0) {
     double a = last_pass, b = first_fail;
     for (int it = 0; it < 30 && (b - a) > 1e-4 * a; ++it) {
@@ -211,6 +216,7 @@ Json part_b(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
     e.push_back(en.total());
     if (n++ % d.sample_every == 0) csv.row({time, en.kinetic, en.potential, en.spring, en.total()});
   }, frames.get());
+  csv.close();
   auto model = scenes::make_two_body(d.body);
   const auto est = estimate_stability(model.system, model.forces.get<SpringForce>().springs);
   Json j;
@@ -228,13 +234,13 @@ Json part_b(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
   const auto& lf = sweep["leapfrog"]["largest_dt"];
   const auto& eu = sweep["euler"]["largest_dt"];
   a << "With " << integrator_name(kind) << " at dt = " << d.dt.value << " the total energy " << e.front()
-    << " varies by " << j["energy_variation_per_oscillation"].number() * 100
+    << " varies by " << j["energy_variation_per_oscillation"].get<double>() * 100
     << " % per oscillation: it is constant up to the integrator's bounded error. The largest dt with less than "
     << d.tolerance * 100 << " % variation per oscillation is "
-    << (lf.kind() == Json::Kind::number ? std::to_string(lf.number()) : "not found") << " for leap-frog (omega dt = "
-    << (lf.kind() == Json::Kind::number ? std::to_string(lf.number() * scenes::two_body_omega(d.body)) : "-")
+    << (lf.is_number() ? std::to_string(lf.get<double>()) : "not found") << " for leap-frog (omega dt = "
+    << (lf.is_number() ? std::to_string(lf.get<double>() * scenes::two_body_omega(d.body)) : "-")
     << "; it blows up above dt = " << est.leapfrog_dt << " = 2/omega) and "
-    << (eu.kind() == Json::Kind::number ? std::to_string(eu.number()) : "not found")
+    << (eu.is_number() ? std::to_string(eu.get<double>()) : "not found")
     << " for explicit Euler, whose energy grows every step.";
   j["answer"] = a.str();
   std::cout << "(b) " << a.str() << "\n";
@@ -246,7 +252,7 @@ Json part_c(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
   scenes::TwoBodyDefinition body = d.body;
   body.kd = d.damped_kd;
   const double analytic = analysis::damped_spring_decay_time(body.mass, body.kd, d.fraction);
-  const double t_end = std::max(d.t_end, 1.5 * analytic);
+  const double t_end = part_c_duration(d);
   Json frames_json;
   {
     std::vector<std::string> c{"t [time]"};
@@ -259,6 +265,7 @@ Json part_c(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
       const Energies en = m.energies(v);
       csv.row({time, en.kinetic, en.potential, en.spring, en.total(), spring_length(m)});
     }, frames.get());
+    csv.close();
     if (frames) frames_json = frames->finish(seconds_since(wall));
   }
   CsvWriter csv((out / "c_decay.csv").string(),
@@ -283,6 +290,7 @@ Json part_c(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
     rows.push_back(row);
     per_dt << (per_dt.tellp() > 0 ? ", " : "") << m.time_to_fraction << " (dt = " << dt << ")";
   }
+  csv.close();
   Json j;
   if (d.frames.enabled) j["frames"] = frames_json;
   j["csv"] = "c_damped.csv";
@@ -338,6 +346,7 @@ Json part_d(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
       csv.row({time, jn, m.system.angular_momentum(), r.norm(), omega, en.kinetic, en.potential, en.spring, en.total()});
     }
   }, frames.get());
+  csv.close();
   analysis::RotatingSpring rot{body.mass, body.ks, body.rest_length, j0};
   const double l_eq = rot.equilibrium_length();
   // The centre of mass is at rest, so all of E0 is in the relative motion: U(l) = E0 at the turning points.
@@ -381,7 +390,7 @@ Json part_d(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
   j["mean_length"] = mean_length;
   std::ostringstream a;
   a << "The spring rotates about the centre of mass with angular momentum J = " << j0 << " (relative variation "
-    << j["angular_momentum_relative_variation"].number() << " with synchronised velocities; exactly conserved in the "
+    << j["angular_momentum_relative_variation"].get<double>() << " with synchronised velocities; exactly conserved in the "
     << "half-step form). Its length oscillates between " << num_lo << " and " << num_hi << " (analytic turning points "
     << l_lo << " and " << l_hi << ") while the angular velocity swings between " << w_min << " and " << w_max
     << ". The equilibrium length, where the length's acceleration vanishes, is " << l_eq_numeric
@@ -427,13 +436,13 @@ int main(int argc, char** argv) {
     p.add("sweep-periods", d.sweep_periods, "part b: oscillations simulated per dt of the sweep", "periods",
           app::Range::closed(2, 1e4));
     p.add("fraction", d.fraction, "part c: amplitude fraction whose time is measured", "1", {0.0, 1.0, true, true});
-    p.add_text("decay-dts", d.decay_dts, "part c: comma-separated time steps to measure the decay time with [time]");
+    p.add_text("decay-dts", d.decay_dts, "part c: comma-separated time steps to measure the decay time with [time]",
+               [](const std::string& text) { app::number_list(text, decay_dt_range); });
     p.add_seed(d.seed);
     p.add_text("out", d.out, "output folder");
     app::add_frame_options(p, d.frames);
     if (!p.parse(argc, argv)) return app::exit_ok;
     app::validate_frame_options(d.frames);
-    decay_time_steps(d);  // validate before any output
     const IntegratorKind kind = parse_integrator(d.integrator);
     // The stiffest mode over the parts that run (part c has its own damping); --dt is checked
     // against the lowest limit among them.
@@ -454,6 +463,15 @@ int main(int argc, char** argv) {
     }
     const auto step = app::resolve_time_step(d.dt, kind, est, d.force, 1e-3);
     std::cout << app::time_step_report(step) << "\n";
+    // Too few steps, or so many they overflow, are refused before any output: every time series
+    // at --dt, and part c's decay runs at each of --decay-dts.
+    for (const std::string part : {"a", "b", "c", "d"}) {
+      if (d.part == "all" || d.part == part) app::step_count(part == std::string("c") ? part_c_duration(d) : d.t_end,
+                                                             d.dt.value, "--t-end");
+    }
+    if (d.part == "all" || d.part == "c") {
+      for (double dt : decay_time_steps(d)) app::step_count(part_c_duration(d), dt, "part c's duration with --decay-dts");
+    }
 
     const auto out = app::make_output_dir(d.out);
     Json summary = app::summary_head("ex2_spring", p);
@@ -468,14 +486,14 @@ int main(int argc, char** argv) {
       summary["status"] = "completed";
     } catch (const SimulationError& e) {
       app::record_failure(summary, e);
-      summary.save((out / "summary.json").string());
+      app::save_summary(out, summary);
       throw;
     } catch (const app::Interrupted&) {
       summary["status"] = "interrupted";
-      summary.save((out / "summary.json").string());
+      app::save_summary(out, summary);
       throw;
     }
-    summary.save((out / "summary.json").string());
+    app::save_summary(out, summary);
     std::cout << "wrote " << (out / "summary.json").string() << "\n";
     return app::exit_ok;
   });

@@ -21,7 +21,7 @@
 
 using namespace springs;
 using springs::io::CsvWriter;
-using springs::io::Json;
+using springs::app::Json;
 
 namespace {
 
@@ -112,7 +112,7 @@ int sweep_main(const scenes::SlidingObjectDefinition& d, const app::SlideSetting
     j["mu_mean_error"] = mus.empty() ? 0.0 : sd / std::sqrt(static_cast<double>(mus.size()));
     per_speed.push_back(j);
     std::cout << "  v0 = " << v0 << ": mu = " << mean << " (sd " << sd << " over " << mus.size()
-              << " surfaces, standard error of the mean " << j["mu_mean_error"].number() << ")\n";
+              << " surfaces, standard error of the mean " << j["mu_mean_error"].get<double>() << ")\n";
   }
   const auto fit = analysis::fit_line(x, y);
   const auto ci = analysis::slope_interval_95(fit);
@@ -139,7 +139,8 @@ int sweep_main(const scenes::SlidingObjectDefinition& d, const app::SlideSetting
   res["failed_runs"] = failed;
   res["untrusted_fits"] = untrusted;
   summary["status"] = interrupt_requested() ? "interrupted" : "completed";
-  summary.save((out / "summary.json").string());
+  csv.close();
+  app::save_summary(out, summary);
   std::cout << "wrote " << (out / "summary.json").string() << "\n";
   return interrupt_requested() ? app::exit_interrupted : app::exit_ok;
 }
@@ -161,7 +162,8 @@ int main(int argc, char** argv) {
                       "--sweep: mu for several v0 over many surfaces.");
     app::add_slide_options(p, d, s);
     p.add_flag("sweep", sweep, "sweep v0 over --surfaces random surfaces instead of a single run");
-    p.add_text("sweep-v0", sweep_speeds, "comma-separated initial speeds of the sweep [length/time]");
+    p.add_text("sweep-v0", sweep_speeds, "comma-separated initial speeds of the sweep [length/time]",
+               [](const std::string& text) { app::number_list(text, {0.0, 1000.0, true, false}, 2); });
     p.add("surfaces", surfaces, "random surfaces (seeds seed, seed+1, ...) per speed in the sweep", "surfaces",
           app::Range::closed(2, 1e6));
     p.add("threads", threads, "worker threads of the sweep; 0 = one per core", "threads", app::Range::closed(0, 256));
@@ -191,16 +193,19 @@ int main(int argc, char** argv) {
     try {
       o = app::run_slide(d, s, &csv, recorder.get());
     } catch (const SimulationError& e) {
+      csv.close();
+      if (recorder) recorder->finish(0.0);
       app::record_failure(summary, e);
-      summary.save((out / "summary.json").string());
+      app::save_summary(out, summary);
       throw;
     }
+    csv.close();
     app::record_status(summary, o.run);
     summary["results"] = app::slide_json(o, d);
     summary["results"]["csv"] = "ex3.csv";
     if (recorder) summary["results"]["frames"] = recorder->finish(o.wall_seconds);
     std::cout << app::slide_report(o, d);
-    summary.save((out / "summary.json").string());
+    app::save_summary(out, summary);
     std::cout << "wrote " << csv.path() << " and " << (out / "summary.json").string() << " (" << o.wall_seconds
               << " s)\n";
     return o.run.status == RunStatus::interrupted ? app::exit_interrupted : app::exit_ok;

@@ -18,7 +18,7 @@
 
 using namespace springs;
 using springs::io::CsvWriter;
-using springs::io::Json;
+using springs::app::Json;
 
 namespace {
 
@@ -124,11 +124,14 @@ int main(int argc, char** argv) {
       try {
         o = app::run_slide(defs[k], settings[k], &csv, recorder.get());
       } catch (const SimulationError& e) {
+        csv.close();
+        if (recorder) recorder->finish(0.0);
         app::record_failure(summary, e);
         summary["failed_part"] = parts[k];
-        summary.save((out / "summary.json").string());
+        app::save_summary(out, summary);
         throw;
       }
+      csv.close();
       Json j = app::slide_json(o, defs[k]);
       j["settings"] = settings_json(defs[k], settings[k]);
       j["csv"] = csv_name;
@@ -138,7 +141,7 @@ int main(int argc, char** argv) {
       interrupted = o.run.status == RunStatus::interrupted;
     }
     summary["status"] = interrupted ? "interrupted" : "completed";
-    summary.save((out / "summary.json").string());
+    app::save_summary(out, summary);
     std::cout << "wrote " << (out / "summary.json").string() << "\n";
     return interrupted ? app::exit_interrupted : app::exit_ok;
   });

@@ -2,13 +2,14 @@
 # Installs every Debian package springs needs to build, test, render and plot.
 # Idempotent: when everything is already installed it only checks (no apt-get update).
 # Works as root or through sudo.  Usage: tools/install-deps.sh [--minimal]
-#   --minimal  only what the library and its tests need (compiler, CMake, Eigen, Catch2,
-#              CLI11, toml++); no OSMesa, libpng, ffmpeg or matplotlib.
+#   --minimal  only what the library, apps and tests need (compiler, CMake, Eigen, Catch2,
+#              CLI11, toml++, nlohmann-json); no OSMesa, libpng, ffmpeg, matplotlib or clang.
 set -euo pipefail
 
 core=(build-essential cmake ninja-build pkg-config libeigen3-dev catch2 libcli11-dev
-      libtomlplusplus-dev)
-extra=(libosmesa6-dev libpng-dev ffmpeg python3-matplotlib python3-numpy libboost-dev)
+      libtomlplusplus-dev nlohmann-json3-dev)
+extra=(libosmesa6-dev libpng-dev ffmpeg python3-matplotlib python3-numpy libboost-dev
+       clang libclang-rt-14-dev)  # clang + its runtime: the libFuzzer targets (fuzz/) in CI
 
 packages=("${core[@]}")
 if [[ "${1:-}" != "--minimal" ]]; then

@@ -1,37 +1,60 @@
 #pragma once
 /// \file app.hpp
-/// What every app shares: error handling with exit codes, the output folder and the summary.
+/// What every app shares: error handling with exit codes, the output folder (and the rule for an
+/// earlier run's files in it), the summary (written last and atomically) and the step count.
 
+#include "json.hpp"
 #include "parameters.hpp"
 
 #include <springs/interrupt.hpp>
-#include <springs/io/json.hpp>
+#include <springs/io/output_file.hpp>
 #include <springs/simulation.hpp>
 #include <springs/version.hpp>
 
+#include <cmath>
+#include <csignal>
 #include <exception>
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 namespace springs::app {
 
-/// Exit codes: 0 success, 1 unexpected failure, 2 bad input (nothing written),
-/// 3 the simulation blew up (output up to that point kept), 130 interrupted by Ctrl-C.
+/// Exit codes: 0 success, 1 unexpected failure (a write error included), 2 bad input (nothing
+/// written), 3 the simulation blew up (output up to that point kept), 128 + the signal number
+/// when SIGINT (130), SIGTERM (143) or SIGHUP (129) ended the run. An app's body returns
+/// exit_interrupted for any of them; run_main turns it into 128 + the signal that arrived.
 enum ExitCode : int { exit_ok = 0, exit_failure = 1, exit_usage = 2, exit_blow_up = 3, exit_interrupted = 130 };
 
-/// Thrown by an app when Ctrl-C ended a run, to skip the work after it; run_main reports it.
+/// Thrown by an app when a signal ended a run, to skip the work after it; run_main reports it.
 struct Interrupted {};
+
+/// The name of a signal that ends runs, for messages.
+inline const char* interrupt_signal_name(int signal_number) {
+  switch (signal_number) {
+    case SIGINT: return "SIGINT (Ctrl-C)";
+    case SIGTERM: return "SIGTERM";
+    case SIGHUP: return "SIGHUP";
+  }
+  return "a signal";
+}
 
 /// Runs an app's body, turning exceptions into a one-line message on stderr and an exit code.
 inline int run_main(const std::string& name, const std::function<int()>& body) {
+  const auto interrupted = [&] {
+    const int sig = interrupt_signal() != 0 ? interrupt_signal() : SIGINT;
+    std::cerr << name << ": interrupted by " << interrupt_signal_name(sig)
+              << "; the output written so far is complete\n";
+    return 128 + sig;
+  };
   try {
     install_interrupt_handler();
-    return body();
+    const int code = body();
+    return code == exit_interrupted ? interrupted() : code;
   } catch (const Interrupted&) {
-    std::cerr << name << ": interrupted; the output written so far is complete\n";
-    return exit_interrupted;
+    return interrupted();
   } catch (const UsageError& e) {
     std::cerr << name << ": error: " << e.what() << "\n";
     return exit_usage;
@@ -47,18 +70,90 @@ inline int run_main(const std::string& name, const std::function<int()>& body) {
   }
 }
 
-/// Creates the output folder (after every input was validated). Throws with the path on failure.
-inline std::filesystem::path make_output_dir(const std::string& dir) {
-  std::filesystem::path p(dir);
+/// Is `entry` (a name inside an output folder) a file that some springs app writes there? The
+/// summary (and a temporary one left by a killed run), every CSV, and frame folders frames*.
+inline bool is_springs_output(const std::filesystem::directory_entry& entry) {
+  const std::string name = entry.path().filename().string();
   std::error_code ec;
-  std::filesystem::create_directories(p, ec);
+  if (entry.is_directory(ec)) return name.rfind("frames", 0) == 0;
+  if (!entry.is_regular_file(ec) && !entry.is_symlink(ec)) return false;
+  const auto ends_with = [&](const std::string& tail) {
+    return name.size() >= tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  return name == "summary.json" || name.rfind("summary.json.tmp-", 0) == 0 || ends_with(".csv");
+}
+
+/// Creates the output folder (after every input was validated) and clears an earlier run's
+/// outputs from it, so that a folder never mixes two runs. The rule, the same for every app:
+/// summary.json goes first (a failed rerun can never leave an old "completed" summary beside new
+/// files), then every *.csv and, in each frames* folder, every frame_NNNNNN.png (the folder
+/// itself too once empty). Other files are left alone. Throws with the path and the system's
+/// reason on failure.
+inline std::filesystem::path make_output_dir(const std::string& dir) {
+  namespace fs = std::filesystem;
+  const fs::path p(dir);
+  std::error_code ec;
+  fs::create_directories(p, ec);
   if (ec) throw std::runtime_error("cannot create output folder " + dir + ": " + ec.message());
+  if (!fs::is_directory(p, ec)) throw std::runtime_error("cannot use output folder " + dir + ": not a directory");
+  const auto remove = [](const fs::path& f) {
+    std::error_code error;
+    fs::remove(f, error);
+    if (error) throw std::runtime_error("cannot remove " + f.string() + " of an earlier run: " + error.message());
+  };
+  if (fs::is_symlink(p / "summary.json", ec) || fs::exists(p / "summary.json", ec)) remove(p / "summary.json");
+  long removed = 0;
+  for (const auto& entry : fs::directory_iterator(p, ec)) {
+    if (!is_springs_output(entry)) continue;
+    if (!entry.is_directory(ec)) {
+      remove(entry.path());
+      ++removed;
+      continue;
+    }
+    for (const auto& frame : fs::directory_iterator(entry.path(), ec)) {
+      const std::string name = frame.path().filename().string();
+      if (name.size() == 16 && name.rfind("frame_", 0) == 0 && frame.path().extension() == ".png") {
+        remove(frame.path());
+        ++removed;
+      }
+    }
+    if (fs::is_empty(entry.path(), ec)) remove(entry.path());
+  }
+  if (ec) throw std::runtime_error("cannot list output folder " + dir + ": " + ec.message());
+  if (removed > 0) std::cout << "cleared " << removed << " file(s) of an earlier run from " << dir << "\n";
   return p;
 }
 
+/// Writes OUT/summary.json, the last file of a run: call it after every CSV is closed and every
+/// frame written (their errors then have already stopped the run). Written atomically
+/// (io::write_file_atomically), so a summary that exists is whole. Refuses to write when a CSV
+/// could not be finished while the run was already stopping (io::lost_write_count()).
+inline void save_summary(const std::filesystem::path& out, const Json& summary) {
+  const auto path = out / "summary.json";
+  if (io::lost_write_count() > 0) {
+    throw std::runtime_error("not writing " + path.string() + ": an output file could not be completed (see above)");
+  }
+  io::write_file_atomically(path.string(), json_text(summary));
+}
+
+/// The number of steps of `duration` [time] at `dt` [time], refused up front (UsageError naming
+/// `what`) when it is below `min_steps` (0 or 1 step answers no question: no period, no fit, no
+/// decay) or above max_steps (which also keeps the count from overflowing).
+constexpr double max_steps = 1e12;
+inline long step_count(double duration, double dt, const std::string& what, long min_steps = 2) {
+  const double n = duration / dt;
+  if (!(n >= static_cast<double>(min_steps) - 0.5) || !(n <= max_steps)) {
+    std::ostringstream msg;
+    msg << what << " = " << duration << " at dt = " << dt << " is " << n << " steps (allowed: " << min_steps
+        << " to " << max_steps << " steps); change the time or --dt";
+    throw UsageError(msg.str());
+  }
+  return static_cast<long>(std::llround(n));
+}
+
 /// The common head of every summary.json: app, library version, parameters and their sources.
-inline io::Json summary_head(const std::string& app_name, const Parameters& params) {
-  io::Json s = io::Json::object();
+inline Json summary_head(const std::string& app_name, const Parameters& params) {
+  Json s = Json::object();
   s["app"] = app_name;
   s["springs_version"] = springs::version;
   s["parameters"] = params.values_json();
@@ -68,12 +163,13 @@ inline io::Json summary_head(const std::string& app_name, const Parameters& para
 }
 
 /// Records how a run ended in the summary ("status", and "error" for a blow-up).
-inline void record_status(io::Json& summary, const RunResult& r) {
+inline void record_status(Json& summary, const RunResult& r) {
   summary["status"] = run_status_name(r.status);
   summary["steps_taken"] = r.steps;
   summary["time_reached"] = r.time;
+  if (r.status == RunStatus::interrupted) summary["signal"] = interrupt_signal();
 }
-inline void record_failure(io::Json& summary, const SimulationError& e) {
+inline void record_failure(Json& summary, const SimulationError& e) {
   summary["status"] = "failed";
   summary["error"] = e.what();
   summary["failed_at_step"] = e.step();

@@ -6,7 +6,7 @@
 
 #include "parameters.hpp"
 
-#include <springs/io/json.hpp>
+#include "json.hpp"
 #include <springs/spring_list.hpp>
 #include <springs/types.hpp>
 
@@ -127,10 +127,10 @@ class FrameRecorder {
 
   /// Waits for the encoder and returns the timings for summary.json; `run_seconds` is the wall
   /// time of the whole run, to report the share that drawing and waiting for the encoder took.
-  io::Json finish(double run_seconds) {
+  Json finish(double run_seconds) {
     sink_.finish();
     const auto t = sink_.timings();
-    io::Json j = io::Json::object();
+    Json j = Json::object();
     j["directory"] = sink_.directory();
     j["frames"] = static_cast<long>(t.frames);
     j["fps"] = clock_.fps();
@@ -198,7 +198,7 @@ class FrameRecorder {
     throw std::logic_error("FrameRecorder: this build has no rendering");
   }
   void capture(double, const SceneView2D&) {}
-  io::Json finish(double) { return io::Json(); }
+  Json finish(double) { return Json(); }
 };
 
 #endif

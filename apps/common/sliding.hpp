@@ -4,6 +4,7 @@
 /// step against the stability limit, one slide with its CSV, friction fit and energy bookkeeping,
 /// and its summary.
 
+#include "app.hpp"
 #include "frames.hpp"
 #include "parameters.hpp"
 #include "time_step.hpp"
@@ -12,7 +13,7 @@
 #include <springs/diagnostics.hpp>
 #include <springs/integrators/integrator.hpp>
 #include <springs/io/csv_writer.hpp>
-#include <springs/io/json.hpp>
+#include "json.hpp"
 #include <springs/scenes/sliding_object.hpp>
 #include <springs/simulation.hpp>
 
@@ -127,7 +128,9 @@ inline TimeStepChoice resolve_slide_time_step(const scenes::SlidingObjectModel& 
   if (s.dt.automatic) {
     resolve_time_step(s.dt, parse_integrator(s.integrator), scenes::sliding_object_stability(m), s.force, 0.002);
   }
-  return choose_time_step(m, s);
+  const TimeStepChoice c = choose_time_step(m, s);
+  step_count(s.t_end, c.dt_used, "--t-end");  // refuses too few steps, or so many they overflow
+  return c;
 }
 
 /// One slide and what was measured.
@@ -275,8 +278,8 @@ inline SlideOutcome run_slide(const scenes::SlidingObjectDefinition& d, const Sl
   return out;
 }
 
-inline io::Json friction_json(const analysis::FrictionFit& f) {
-  io::Json j = io::Json::object();
+inline Json friction_json(const analysis::FrictionFit& f) {
+  Json j = Json::object();
   j["mu"] = f.mu;
   j["mu_error"] = f.mu_error;
   j["mu_error_independent_samples"] = f.fit.slope_error / (f.g > 0.0 ? f.g : 1.0);
@@ -293,8 +296,8 @@ inline io::Json friction_json(const analysis::FrictionFit& f) {
   return j;
 }
 
-inline io::Json energies_json(const Energies& e, double internal, double translational) {
-  io::Json j = io::Json::object();
+inline Json energies_json(const Energies& e, double internal, double translational) {
+  Json j = Json::object();
   j["kinetic"] = e.kinetic;
   j["translational_kinetic"] = translational;
   j["internal_kinetic"] = internal;
@@ -305,12 +308,12 @@ inline io::Json energies_json(const Energies& e, double internal, double transla
 }
 
 /// The results of one slide for summary.json.
-inline io::Json slide_json(const SlideOutcome& o, const scenes::SlidingObjectDefinition& d) {
-  io::Json j = io::Json::object();
+inline Json slide_json(const SlideOutcome& o, const scenes::SlidingObjectDefinition& d) {
+  Json j = Json::object();
   j["end"] = o.end;
   j["time_reached"] = o.run.time;
   j["first_contact_time"] = o.first_contact_time;
-  io::Json st = io::Json::object();
+  Json st = Json::object();
   st["omega_max"] = o.step.estimate.omega_max;
   st["damping_rate"] = o.step.estimate.damping_rate;
   st["leapfrog_dt_limit"] = o.step.estimate.leapfrog_dt;
@@ -326,7 +329,7 @@ inline io::Json slide_json(const SlideOutcome& o, const scenes::SlidingObjectDef
   j["rotation_max"] = o.angle_max;
   j["tumbled"] = o.angle_max > 0.5 * 3.14159265358979323846;
   j["impulse"] = std::vector<double>{o.impulse[0], o.impulse[1]};
-  io::Json en = io::Json::object();
+  Json en = Json::object();
   en["initial"] = energies_json(o.initial, o.internal_initial, o.translational_initial);
   en["final"] = energies_json(o.final, o.internal_final, o.translational_final);
   en["max_total_drift"] = o.max_energy_drift;

@@ -5,7 +5,7 @@
 #include "parameters.hpp"
 
 #include <springs/integrators/integrator.hpp>
-#include <springs/io/json.hpp>
+#include "json.hpp"
 #include <springs/stability.hpp>
 
 #include <cmath>
@@ -37,6 +37,13 @@ struct ResolvedTimeStep {
 ///     unless `force`. Writes the chosen number back into dt.value (for summary.json).
 inline ResolvedTimeStep resolve_time_step(TimeStep& dt, IntegratorKind kind, const StabilityEstimate& est, bool force,
                                         double fallback) {
+  if (!std::isfinite(est.omega_max) || !std::isfinite(est.damping_rate)) {
+    std::ostringstream msg;
+    msg << "the scene's stiffest mode is not finite (omega_max = " << est.omega_max << "/time, damping rate "
+        << est.damping_rate << "/time): the spring constants, damping or masses are too extreme to simulate; "
+           "use values whose ratios (ks/m, kd/m) stay well within the range of double";
+    throw UsageError(msg.str());
+  }
   ResolvedTimeStep c;
   c.estimate = est;
   c.integrator = integrator_name(kind);
@@ -77,8 +84,8 @@ inline std::string time_step_report(const ResolvedTimeStep& c) {
   return s.str();
 }
 
-inline io::Json time_step_json(const ResolvedTimeStep& c) {
-  io::Json j = io::Json::object();
+inline Json time_step_json(const ResolvedTimeStep& c) {
+  Json j = Json::object();
   j["omega_max"] = c.estimate.omega_max;
   j["damping_rate"] = c.estimate.damping_rate;
   j["integrator"] = c.integrator;

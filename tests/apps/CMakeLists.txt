@@ -32,7 +32,7 @@ set(S ${PROJECT_SOURCE_DIR}/scenarios)
 # steps (15 correlation times, 45 samples) its mean scatters by sqrt(0.126/45) = 0.053, with
 # Var(v) = 0.126 from the same formula for sigma = 0.5: allow 0.25 (5 sigma).
 springs_app_test(NAME ex1.default APP ex1_random
-  CHECKS "s['status'] == 'completed'" "s['steps_taken'] == 1500" "s['parameters']['seed'] == '1'"
+  CHECKS "s['status'] == 'completed'" "s['steps_taken'] == 1500" "s['parameters']['seed'] == 1"
          "abs(s['results']['velocity_variance_second_half'] / s['results']['velocity_variance_stationary'] - 1) < 0.5")
 springs_app_test(NAME ex1.scenario APP ex1_random ARGS --scenario ${S}/ex1_random.toml --steps 200
   CHECKS "s['steps_taken'] == 200" "s['parameter_sources']['steps'] == 'command line'"
@@ -108,7 +108,7 @@ springs_app_test(NAME ex3.rk4 APP ex3_micro ARGS --v0 7 --integrator rk4
   CHECKS "s['results']['stability']['integrator'] == 'rk4'" "s['results']['end'] == 'left_surface'"
          "0.05 < s['results']['friction']['mu'] < 0.4")
 springs_app_test(NAME ex3.bad_sweep_list APP ex3_micro ARGS --sweep --sweep-v0 3,x EXPECT_CODE 2
-  STDERR_REGEX "option --sweep-v0: value 'x' is not allowed" NO_OUTPUT)
+  STDERR_REGEX "option --sweep-v0: value 'x' is not a number" NO_OUTPUT)
 
 # ---- ex4 ------------------------------------------------------------------------------------------
 springs_app_test(NAME ex4.part_a APP ex4_macro ARGS --scenario ${S}/ex4a_damped.toml
