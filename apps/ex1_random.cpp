@@ -80,6 +80,7 @@ int main(int argc, char** argv) {
     // No springs: the only rate is the drag's, c = drag/m (an overdamped mode with omega = 0).
     StabilityEstimate est;
     est.damping_rate = d.scene.drag / d.scene.mass;
+    app::check_finite_start(scenes::make_three_particles(d.scene), "the three particles");
     const auto step = app::resolve_time_step(d.dt, kind, est, d.force, 0.1);
     std::cout << app::time_step_report(step) << "\n";
 

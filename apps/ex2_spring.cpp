@@ -454,7 +454,12 @@ int main(int argc, char** argv) {
       scenes::TwoBodyDefinition body = d.body;
       if (part == "c") body.kd = d.damped_kd;
       const auto model = scenes::make_two_body(body);
+      app::check_finite_start(model, "part " + std::string(part));
       const auto e = estimate_stability(model.system, model.forces.get<SpringForce>().springs);
+      if (!(e.omega_max > 0.0)) {  // a spring always has a mode: the estimate overflowed
+        throw app::UsageError("part " + std::string(part) + ": the stability estimate overflows (ks/m = " +
+                              io::format_number(body.ks / body.mass) + "): the parameters are too extreme to simulate");
+      }
       const double limit = stable_time_step(kind, e);
       if (limit < lowest || lowest == std::numeric_limits<double>::infinity()) {
         lowest = limit;

@@ -151,6 +151,27 @@ inline long step_count(double duration, double dt, const std::string& what, long
   return static_cast<long>(std::llround(n));
 }
 
+/// Refuses (UsageError) a scene whose start is already out of the range of double: forces or
+/// energies (or accelerations f/m) that are not finite at t = 0, from extreme but finite parameters (ks = 1e308,
+/// m = 1e-300). Call on the scene's model before any output; it works on a copy.
+template <class M>
+void check_finite_start(M model, const std::string& scene) {
+  model.compute_forces();
+  const Energies e = model.energies(model.system.v);
+  const bool forces_finite =
+      (model.system.f.array().colwise() * model.system.inverse_mass.array()).allFinite();  // accelerations
+  if (forces_finite && std::isfinite(e.total()) && std::isfinite(e.kinetic) && std::isfinite(e.spring) &&
+      std::isfinite(e.potential)) {
+    return;
+  }
+  std::ostringstream msg;
+  msg << scene << ": the parameters are too extreme to simulate: at t = 0 the accelerations are "
+      << (forces_finite ? "finite" : "not finite") << " and E_k = " << e.kinetic << ", E_p = " << e.potential
+      << ", E_spring = " << e.spring << " (allowed: finite); choose spring constants, masses and speeds whose "
+         "products and ratios stay well within the range of double";
+  throw UsageError(msg.str());
+}
+
 /// The common head of every summary.json: app, library version, parameters and their sources.
 inline Json summary_head(const std::string& app_name, const Parameters& params) {
   Json s = Json::object();

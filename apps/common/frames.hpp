@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -36,25 +37,34 @@ struct FrameOptions {
   int width = 1280, height = 720; ///< parsed from size
 };
 
+/// Width and height [pixels] from "WxH", each even and in [16, 7680]; throws InvalidValue.
+inline std::pair<int, int> parse_frame_size(const std::string& text) {
+  int w = 0, h = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 16 || h < 16 || w > 7680 || h > 7680 ||
+      w % 2 || h % 2) {
+    throw InvalidValue("value " + shown_text(text) + " is not allowed (allowed: WxH, each even and in [16, 7680])");
+  }
+  return {w, h};
+}
+
 inline void add_frame_options(Parameters& p, FrameOptions& f) {
   p.add_flag("frames", f.enabled, "write PNG frames (OSMesa) to OUT/frames*/frame_NNNNNN.png for tools/make_video.sh");
   p.add("fps", f.fps, "frame rate of the video", "frames/s", Range::closed(1, 240));
   p.add("playback-speed", f.speed, "simulation time shown per second of video", "time/s", Range::positive(1e6));
-  p.add_text("size", f.size, "frame size WxH in pixels, each even and in [16, 7680]");
+  p.add_text("size", f.size, "frame size WxH in pixels, each even and in [16, 7680]",
+             [](const std::string& text) { parse_frame_size(text); });
   p.add("supersample", f.supersample, "anti-aliasing factor per axis (1 = off)", "1", Range::closed(1, 4));
 }
 
 /// Checks the frame options (before any output is written): the size, and that this build can
 /// render at all.
 inline void validate_frame_options(FrameOptions& f) {
-  int w = 0, h = 0;
-  char tail = 0;
-  if (std::sscanf(f.size.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 16 || h < 16 || w > 7680 || h > 7680 ||
-      w % 2 || h % 2) {
-    throw UsageError("option --size: value '" + f.size + "' is not allowed (allowed: WxH, each even and in [16, 7680])");
+  try {
+    std::tie(f.width, f.height) = parse_frame_size(f.size);
+  } catch (const InvalidValue& e) {
+    throw UsageError(std::string("option --size: ") + e.what());
   }
-  f.width = w;
-  f.height = h;
 #if !SPRINGS_HAVE_RENDER
   if (f.enabled) {
     throw UsageError("option --frames: this build has no rendering (OSMesa and libpng were not found when it was "

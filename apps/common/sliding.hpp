@@ -125,10 +125,16 @@ inline TimeStepChoice choose_time_step(const scenes::SlidingObjectModel& m, cons
 /// Resolves --dt auto (auto_safety_fraction of the integrator's limit, time_step.hpp) into
 /// s.dt.value, then checks the step as choose_time_step does: call before any output.
 inline TimeStepChoice resolve_slide_time_step(const scenes::SlidingObjectModel& m, SlideSettings& s) {
+  check_finite_start(m, "the sliding object");
   if (s.dt.automatic) {
     resolve_time_step(s.dt, parse_integrator(s.integrator), scenes::sliding_object_stability(m), s.force, 0.002);
   }
   const TimeStepChoice c = choose_time_step(m, s);
+  const bool finite = std::isfinite(c.estimate.omega_max) && std::isfinite(c.estimate.damping_rate);
+  if (!finite || (!m.forces.get<SpringForce>().springs.empty() && !(c.estimate.omega_max > 0.0))) {  // springs have a mode
+    throw UsageError("the sliding object: the stability estimate overflows: the parameters (--ks, --kd, --mass) are "
+                     "too extreme to simulate");
+  }
   step_count(s.t_end, c.dt_used, "--t-end");  // refuses too few steps, or so many they overflow
   return c;
 }

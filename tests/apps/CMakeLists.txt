@@ -1,12 +1,21 @@
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 # springs_app_test(NAME <test> APP <target> [ARGS <arg>...] [EXPECT_CODE <n>] [STDERR_REGEX <re>]
-#                  [CHECKS <python expression>...] [NO_OUTPUT])
+#                  [CHECKS <python expression>...] [NO_OUTPUT] [NO_SUMMARY] [STALE]
+#                  [FSIZE <bytes>] [WHOLE_ROWS <csv file>])
 # Runs the app with --out <fresh folder>, checks its exit code (default 0), optionally that stderr
 # matches a regex, that every CHECKS expression holds for s = summary.json, or (NO_OUTPUT) that
-# the app wrote nothing at all.
+# the app wrote nothing at all. NO_SUMMARY: no summary.json (nor a temporary one) exists after
+# the run. STALE: the folder first holds an earlier run's files (summary.json, old.csv,
+# frames/frame_000099.png) and a user's keep.txt; the first three must be gone, keep.txt kept.
+# FSIZE: the app runs with RLIMIT_FSIZE = <bytes> (a write failure). WHOLE_ROWS: that CSV ends
+# with a newline (no half row). The argument <empty> stands for the empty string.
 function(springs_app_test)
-  cmake_parse_arguments(T "NO_OUTPUT" "NAME;APP;EXPECT_CODE;STDERR_REGEX" "ARGS;CHECKS" ${ARGN})
+  cmake_parse_arguments(T "NO_OUTPUT;NO_SUMMARY;STALE" "NAME;APP;EXPECT_CODE;STDERR_REGEX;FSIZE;WHOLE_ROWS" "ARGS;CHECKS"
+                        ${ARGN})
+  if(NOT DEFINED T_FSIZE)
+    set(T_FSIZE 0)
+  endif()
   if(NOT DEFINED T_EXPECT_CODE)
     set(T_EXPECT_CODE 0)
   endif()
@@ -16,7 +25,8 @@ function(springs_app_test)
     COMMAND ${CMAKE_COMMAND}
       "-DAPP=$<TARGET_FILE:${T_APP}>" "-DARGS=${args}" "-DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/${T_NAME}"
       "-DEXPECT_CODE=${T_EXPECT_CODE}" "-DSTDERR_REGEX=${T_STDERR_REGEX}" "-DCHECKS=${checks}"
-      "-DNO_OUTPUT=${T_NO_OUTPUT}" "-DPYTHON=${Python3_EXECUTABLE}"
+      "-DNO_OUTPUT=${T_NO_OUTPUT}" "-DNO_SUMMARY=${T_NO_SUMMARY}" "-DSTALE=${T_STALE}" "-DFSIZE=${T_FSIZE}"
+      "-DWHOLE_ROWS=${T_WHOLE_ROWS}" "-DRUNNER=${CMAKE_CURRENT_SOURCE_DIR}/run_limited.py" "-DPYTHON=${Python3_EXECUTABLE}"
       "-DCHECKER=${CMAKE_CURRENT_SOURCE_DIR}/check_summary.py"
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_app_test.cmake
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
@@ -146,3 +156,31 @@ else()
   springs_app_test(NAME frames.unavailable APP ex2_spring ARGS --part a --frames EXPECT_CODE 2
     STDERR_REGEX "this build has no rendering" NO_OUTPUT)
 endif()
+
+# ---- reliability: bad inputs, write failures, stale outputs, signals, runaway energy -----------
+include(bad_inputs.cmake)
+# Write failures (RLIMIT_FSIZE; SIGXFSZ is ignored, so the write fails with EFBIG): exit 1, the
+# message names the file and the system's reason, no summary, and the CSV holds whole rows.
+# A CSV of 100000 rows (about 10 MB) against a 20 kB limit fails in the middle of the run:
+springs_app_test(NAME write.csv_fails APP ex1_random ARGS --steps 100000 FSIZE 20000 EXPECT_CODE 1
+  STDERR_REGEX "cannot write .*ex1_positions.csv: File too large" NO_SUMMARY WHOLE_ROWS ex1_positions.csv)
+# 2 steps make a CSV of about 300 bytes, but the summary (about 2.6 kB) crosses a 1.5 kB limit:
+springs_app_test(NAME write.summary_fails APP ex1_random ARGS --steps 2 FSIZE 1500 EXPECT_CODE 1
+  STDERR_REGEX "cannot write .*summary.json.tmp-[0-9]+: File too large" NO_SUMMARY WHOLE_ROWS ex1_positions.csv)
+if(SPRINGS_HAVE_RENDER)
+  # A 1280x720 frame is about 20 kB, the 20-step CSV about 3 kB: a 6 kB limit stops the first frame.
+  springs_app_test(NAME write.frame_fails APP ex1_random ARGS --steps 20 --frames FSIZE 6000 EXPECT_CODE 1
+    STDERR_REGEX "cannot encode .*frame_000000.png.*File too large" NO_SUMMARY)
+endif()
+# Stale outputs: a rerun into a folder clears the earlier run's summary, CSVs and frames first.
+springs_app_test(NAME stale.ex1 APP ex1_random ARGS --steps 10 STALE CHECKS "s['status'] == 'completed'")
+springs_app_test(NAME stale.failed_rerun APP ex2_spring ARGS --part a --dt 0.5 --force STALE EXPECT_CODE 3
+  STDERR_REGEX "runaway energy|non-finite state" CHECKS "s['status'] == 'failed'")
+# Runaway energy in a damped scene without NaN (the issue's example): exit 3, never "completed".
+springs_app_test(NAME runaway.ex4_part_b_forced APP ex4_macro
+  ARGS --part b --dt 0.006 --substeps 1 --force --circles 200 EXPECT_CODE 3
+  STDERR_REGEX "runaway energy at step [0-9]+ .*above the estimated stability limit"
+  CHECKS "s['status'] == 'failed'" "s['failed_part'] == 'b'")
+# Signals: SIGTERM and SIGHUP end a run like Ctrl-C, with exit 128 + signal and a summary saying so.
+add_test(NAME app.signals COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_signals.sh $<TARGET_FILE:ex1_random>
+         ${CMAKE_CURRENT_BINARY_DIR}/signals ${Python3_EXECUTABLE})
