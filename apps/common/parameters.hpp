@@ -160,6 +160,9 @@ inline std::uint64_t parse_unsigned(const std::string& text, const std::string& 
 
 /// A comma-separated list of numbers, each in `range`, at least `min_count` of them, no number
 /// twice (a repeated sweep speed would only count its runs twice). Throws InvalidValue.
+/// Not CLI11's vector options: a list must read the same from a scenario string as from the
+/// command line, through the same strict number parser and with the same messages (file, line,
+/// key); CLI11's delimiter splitting would only cover the command line.
 inline std::vector<double> number_list(const std::string& text, const Range& range, std::size_t min_count = 1) {
   const std::string allowed = "at least " + std::to_string(min_count) + " different numbers in " + range.text() +
                               ", comma-separated";
