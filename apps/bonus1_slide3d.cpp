@@ -22,7 +22,7 @@
 
 using namespace springs;
 using springs::io::CsvWriter;
-using springs::io::Json;
+using springs::app::Json;
 
 namespace {
 
@@ -58,8 +58,10 @@ int run_on(const app::Parameters& p, scenes::SlidingObjectDefinition& d, experim
       if (recorder) recorder->capture(t, m, radius);
     });
   } catch (const SimulationError& e) {
+    csv.close();
+    if (recorder) recorder->finish(0.0);
     app::record_failure(summary, e);
-    summary.save((out / "summary.json").string());
+    app::save_summary(out, summary);
     throw;
   }
   app::record_status(summary, r.run);
@@ -69,7 +71,8 @@ int run_on(const app::Parameters& p, scenes::SlidingObjectDefinition& d, experim
   std::cout << "object " << d.cols << " x " << d.rows << " x " << d.layers << " (" << d.cols * d.rows * d.layers
             << " particles) on " << floor_name << ", direction " << d.direction << " deg\n";
   std::cout << app::slide_report(r, d);
-  summary.save((out / "summary.json").string());
+  csv.close();
+  app::save_summary(out, summary);
   std::cout << "wrote " << csv.path() << " and " << (out / "summary.json").string() << " (" << r.wall_seconds
             << " s)\n";
   return r.run.status == RunStatus::interrupted ? app::exit_interrupted : app::exit_ok;
@@ -100,7 +103,8 @@ int main(int argc, char** argv) {
     app::add_slide_options(p, d, s, text, 3);
     p.add("floor", floor, "the rough floor", {"spheres", "cylinders"});
     p.add_flag("sweep", o.sweep, "run --surfaces random floors for each --sweep-v0 instead of a single run");
-    p.add_text("sweep-v0", o.sweep_speeds, "comma-separated initial speeds of the sweep [length/time]");
+    p.add_text("sweep-v0", o.sweep_speeds, "comma-separated initial speeds of the sweep [length/time]",
+               [](const std::string& text) { app::number_list(text, {0.0, 1000.0, true, false}, 1); });
     p.add("surfaces", o.surfaces, "random floors (seeds seed, seed+1, ...) per speed in the sweep", "floors",
           app::Range::closed(2, 1e6));
     p.add("threads", o.threads, "worker threads of the sweep; 0 = one per core", "threads", app::Range::closed(0, 256));

@@ -19,7 +19,7 @@
 
 using namespace springs;
 using springs::io::CsvWriter;
-using springs::io::Json;
+using springs::app::Json;
 
 namespace {
 
@@ -172,7 +172,7 @@ int main(int argc, char** argv) {
 
     const auto out = app::make_output_dir(o.out);
     Json summary = app::summary_head("bonus2_marble", p);
-    summary["stability"] = time_step_json(step);
+    summary["stability"] = app::time_step_json(step);
     summary["stability"]["no_tunnelling_dt_limit"] = contact_limit;
     summary["stability"]["no_tunnelling_dt_auto"] = contact_auto;
     summary["settings"] = settings_json(d);
@@ -200,8 +200,9 @@ int main(int argc, char** argv) {
       });
     } catch (const SimulationError& e) {
       csv.close();
+      if (frames) frames->finish(0.0);
       app::record_failure(summary, e);
-      summary.save((out / "summary.json").string());
+      app::save_summary(out, summary);
       throw;
     }
     csv.close();
@@ -280,7 +281,7 @@ int main(int argc, char** argv) {
     }
     summary["results"] = res;
     app::record_status(summary, r.run);
-    summary.save((out / "summary.json").string());
+    app::save_summary(out, summary);
     std::cout << "wrote " << (out / "marble.csv").string() << " and " << (out / "summary.json").string() << "\n";
     return r.run.status == RunStatus::interrupted ? app::exit_interrupted : app::exit_ok;
   });

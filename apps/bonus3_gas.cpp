@@ -19,7 +19,7 @@
 using namespace springs;
 using namespace springs::experiments;
 using springs::io::CsvWriter;
-using springs::io::Json;
+using springs::app::Json;
 
 namespace {
 
@@ -48,7 +48,7 @@ struct PartFrames {
   GasFrames<3> hook;
   std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
   /// Waits for the encoder: the frame timings, with the share of the part's wall time they took.
-  io::Json finish() {
+  Json finish() {
     return recorder->finish(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
   }
 };
@@ -96,7 +96,10 @@ int main(int argc, char** argv) {
     p.add("wall-speed", d.compression.wall_speed, "(b) speed u of every wall inward; the side shrinks at 2u", "m/s",
           app::Range::positive(3000.0));
     p.add("samples", d.compression.samples, "(b) rows of T against the side", "rows", app::Range::closed(1, 1e6));
-    p.add_text("sweep-speeds", d.sweep_speeds, "(b) also run these wall speeds [m/s], comma-separated, for T_final/T_0 against u");
+    p.add_text("sweep-speeds", d.sweep_speeds, "(b) also run these wall speeds [m/s], comma-separated, for T_final/T_0 against u",
+               [](const std::string& text) {
+                 if (!text.empty()) app::number_list(text, app::Range::positive(3000.0));
+               });
     p.add("radius-scale", d.radius_scale, "frames: draw the spheres this many times their radius", "1", app::Range::closed(1, 100));
     p.add_text("out", d.out, "output folder");
     d.frames.speed = 1e-9;  // 1 ns of gas per second of video
@@ -142,7 +145,7 @@ int main(int argc, char** argv) {
       csv_a.close();
       csv_b.close();
       app::record_failure(summary, e);
-      summary.save((out / "summary.json").string());
+      app::save_summary(out, summary);
     };
     // Runs one experiment; a blow-up closes the files, records the failure and goes on to exit 3.
     auto guarded = [&](auto&& run) {
@@ -275,7 +278,7 @@ int main(int argc, char** argv) {
     results["answer"] = answer.str();
     std::cout << answer.str();
     summary["status"] = run_status_name(status);
-    summary.save((out / "summary.json").string());
+    app::save_summary(out, summary);
     std::cout << "wrote " << (out / "summary.json").string() << "\n";
     return status == RunStatus::interrupted ? app::exit_interrupted : app::exit_ok;
   });

@@ -19,7 +19,7 @@
 
 using namespace springs;
 using springs::io::CsvWriter;
-using springs::io::Json;
+using springs::app::Json;
 
 namespace {
 
@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
     p.add("drag", d.scene.drag, "linear drag coefficient", "mass/time", app::Range::non_negative());
     p.add("distribution", d.distribution, "what rand draws", {"uniform", "normal"});
     p.add_time_step("dt", d.dt, "time step", "time", app::Range::positive(10.0));
-    p.add("steps", d.steps, "number of time steps", "steps", app::Range::closed(1, 1e9));
+    p.add("steps", d.steps, "number of time steps", "steps", app::Range::closed(2, 1e9));
     p.add("sample-every", d.sample_every, "write a CSV row every this many steps", "steps", app::Range::closed(1, 1e9));
     p.add("integrator", d.integrator, "integrator", integrator_names());
     p.add_flag("force", d.force, "run even with --dt above the integrator's stability limit");
@@ -80,6 +80,7 @@ int main(int argc, char** argv) {
     // No springs: the only rate is the drag's, c = drag/m (an overdamped mode with omega = 0).
     StabilityEstimate est;
     est.damping_rate = d.scene.drag / d.scene.mass;
+    app::check_finite_start(scenes::make_three_particles(d.scene), "the three particles");
     TimeStepRequest request;  // --dt (or auto), no substeps, --force
     request.dt = d.dt.value;
     request.automatic = d.dt.automatic;
@@ -91,7 +92,7 @@ int main(int argc, char** argv) {
 
     const auto out = app::make_output_dir(d.out);
     Json summary = app::summary_head("ex1_random", p);
-    summary["stability"] = time_step_json(step);
+    summary["stability"] = app::time_step_json(step);
     CsvWriter csv((out / "ex1_positions.csv").string(),
                   {"t [time]", "x1 [length]", "y1 [length]", "x2 [length]", "y2 [length]", "x3 [length]",
                    "y3 [length]", "E_k [energy]"});
@@ -133,8 +134,9 @@ int main(int argc, char** argv) {
       });
     } catch (const SimulationError& e) {
       csv.close();
+      if (frames) frames->finish(0.0);
       app::record_failure(summary, e);
-      summary.save((out / "summary.json").string());
+      app::save_summary(out, summary);
       throw;
     }
     csv.close();
@@ -146,8 +148,8 @@ int main(int argc, char** argv) {
     const double mean_force = d.scene.amplitude * (d.scene.offset - (uniform ? 0.5 : 0.0));
     const double mean_vx = count ? sum_vx / count : 0.0, mean_vy = count ? sum_vy / count : 0.0;
     const double var_measured = count ? (sum_v2 / count - mean_vx * mean_vx - mean_vy * mean_vy) / 2.0 : 0.0;
-    Json& r = summary["results"];
     app::record_status(summary, result);
+    Json r = Json::object();
     r["csv"] = "ex1_positions.csv";
     r["final_positions"] = std::vector<double>(model.system.x.data(), model.system.x.data() + model.system.x.size());
     r["displacement_rms"] = std::sqrt((model.system.x - x0).rowwise().squaredNorm().mean());
@@ -161,17 +163,18 @@ int main(int argc, char** argv) {
     }
     std::ostringstream a;
     a << "Three particles random-walk under the " << d.distribution << " random force and drag: rms displacement "
-      << r["displacement_rms"].number() << " after " << result.time << " time units. Over the second half the "
+      << r["displacement_rms"].get<double>() << " after " << result.time << " time units. Over the second half the "
       << "velocity variance per component is " << var_measured;
     if (d.scene.drag > 0) {
-      a << " against " << r["velocity_variance_stationary"].number()
+      a << " against " << r["velocity_variance_stationary"].get<double>()
         << " for the stationary state of the leap-frog kick with drag (a discrete Ornstein-Uhlenbeck process)";
     }
     a << "; the mean velocity is (" << mean_vx << ", " << mean_vy << "), expected drift " << mean_force / d.scene.drag
       << " per component.";
     r["answer"] = a.str();
+    summary["results"] = r;
     std::cout << a.str() << "\n";
-    summary.save((out / "summary.json").string());
+    app::save_summary(out, summary);
     std::cout << "wrote " << (out / "summary.json").string() << "\n";
     return result.status == RunStatus::interrupted ? app::exit_interrupted : app::exit_ok;
   });

@@ -16,7 +16,7 @@
 
 using namespace springs;
 using springs::io::CsvWriter;
-using springs::io::Json;
+using springs::app::Json;
 
 int main(int argc, char** argv) {
   return app::run_main("ex3_micro", [&]() -> int {
@@ -34,7 +34,8 @@ int main(int argc, char** argv) {
                       "summary.json to --out. --sweep: mu for several v0 over many surfaces.");
     app::add_slide_options(p, d, s, text);
     p.add_flag("sweep", sweep, "sweep v0 over --surfaces random surfaces instead of a single run");
-    p.add_text("sweep-v0", sweep_speeds, "comma-separated initial speeds of the sweep [length/time]");
+    p.add_text("sweep-v0", sweep_speeds, "comma-separated initial speeds of the sweep [length/time]",
+               [](const std::string& text) { app::number_list(text, {0.0, 1000.0, true, false}, 2); });
     p.add("surfaces", surfaces, "random surfaces (seeds seed, seed+1, ...) per speed in the sweep", "surfaces",
           app::Range::closed(2, 1e6));
     p.add("threads", threads, "worker threads of the sweep; 0 = one per core", "threads", app::Range::closed(0, 256));
@@ -62,16 +63,19 @@ int main(int argc, char** argv) {
     try {
       o = experiments::run_slide<2, CircleSurface>(d, s, plan, &csv, app::SlideFrames2D{recorder.get(), 0.1 * d.spacing});
     } catch (const SimulationError& e) {
+      csv.close();
+      if (recorder) recorder->finish(0.0);
       app::record_failure(summary, e);
-      summary.save((out / "summary.json").string());
+      app::save_summary(out, summary);
       throw;
     }
+    csv.close();
     app::record_status(summary, o.run);
     summary["results"] = app::slide_json(o, d);
     summary["results"]["csv"] = "ex3.csv";
     if (recorder) summary["results"]["frames"] = recorder->finish(o.wall_seconds);
     std::cout << app::slide_report(o, d);
-    summary.save((out / "summary.json").string());
+    app::save_summary(out, summary);
     std::cout << "wrote " << csv.path() << " and " << (out / "summary.json").string() << " (" << o.wall_seconds
               << " s)\n";
     return o.run.status == RunStatus::interrupted ? app::exit_interrupted : app::exit_ok;

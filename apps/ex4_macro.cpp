@@ -19,7 +19,7 @@
 
 using namespace springs;
 using springs::io::CsvWriter;
-using springs::io::Json;
+using springs::app::Json;
 
 namespace {
 
@@ -132,11 +132,14 @@ int main(int argc, char** argv) {
         o = experiments::run_slide<2, CircleSurface>(defs[k], settings[k], plans[k], &csv,
                                                      app::SlideFrames2D{recorder.get(), 0.1 * defs[k].spacing});
       } catch (const SimulationError& e) {
+        csv.close();
+        if (recorder) recorder->finish(0.0);
         app::record_failure(summary, e);
         summary["failed_part"] = parts[k];
-        summary.save((out / "summary.json").string());
+        app::save_summary(out, summary);
         throw;
       }
+      csv.close();
       Json j = app::slide_json(o, defs[k]);
       j["settings"] = settings_json(defs[k], settings[k]);
       j["csv"] = csv_name;
@@ -146,7 +149,7 @@ int main(int argc, char** argv) {
       interrupted = o.run.status == RunStatus::interrupted;
     }
     summary["status"] = interrupted ? "interrupted" : "completed";
-    summary.save((out / "summary.json").string());
+    app::save_summary(out, summary);
     std::cout << "wrote " << (out / "summary.json").string() << "\n";
     return interrupted ? app::exit_interrupted : app::exit_ok;
   });

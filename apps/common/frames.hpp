@@ -6,7 +6,7 @@
 
 #include "parameters.hpp"
 
-#include <springs/io/json.hpp>
+#include "json.hpp"
 #include <springs/spring_list.hpp>
 #include <springs/types.hpp>
 
@@ -25,6 +25,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -43,11 +44,23 @@ struct FrameOptions {
   std::string video;              ///< --video FILE.mp4: frames piped to ffmpeg instead of PNG files
 };
 
+/// Width and height [pixels] from "WxH", each even and in [16, 7680]; throws InvalidValue.
+inline std::pair<int, int> parse_frame_size(const std::string& text) {
+  int w = 0, h = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 16 || h < 16 || w > 7680 || h > 7680 ||
+      w % 2 || h % 2) {
+    throw InvalidValue("value " + shown_text(text) + " is not allowed (allowed: WxH, each even and in [16, 7680])");
+  }
+  return {w, h};
+}
+
 inline void add_frame_options(Parameters& p, FrameOptions& f) {
   p.add_flag("frames", f.enabled, "write PNG frames (OSMesa) to OUT/frames*/frame_NNNNNN.png for tools/make_video.sh");
   p.add("fps", f.fps, "frame rate of the video", "frames/s", Range::closed(1, 240));
   p.add("playback-speed", f.speed, "simulation time shown per second of video", "time/s", Range::positive(1e6));
-  p.add_text("size", f.size, "frame size WxH in pixels, each even and in [16, 7680]");
+  p.add_text("size", f.size, "frame size WxH in pixels, each even and in [16, 7680]",
+             [](const std::string& text) { parse_frame_size(text); });
   p.add("supersample", f.supersample, "anti-aliasing factor per axis (1 = off)", "1", Range::closed(1, 4));
   p.add_text("video", f.video, "write the frames as one H.264 video FILE.mp4 through ffmpeg instead of PNG files");
 }
@@ -69,14 +82,11 @@ inline bool on_path(const std::string& program) {
 /// Checks the frame options (before any output is written): the size, and that this build can
 /// render at all.
 inline void validate_frame_options(FrameOptions& f) {
-  int w = 0, h = 0;
-  char tail = 0;
-  if (std::sscanf(f.size.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 16 || h < 16 || w > 7680 || h > 7680 ||
-      w % 2 || h % 2) {
-    throw UsageError("option --size: value '" + f.size + "' is not allowed (allowed: WxH, each even and in [16, 7680])");
+  try {
+    std::tie(f.width, f.height) = parse_frame_size(f.size);
+  } catch (const InvalidValue& e) {
+    throw UsageError(std::string("option --size: ") + e.what());
   }
-  f.width = w;
-  f.height = h;
   if (!f.video.empty()) {
     const std::filesystem::path video(f.video);
     if (video.extension() != ".mp4" || video.stem().empty()) {
@@ -170,8 +180,8 @@ class FrameOutput {
 
   /// Waits for the encoder and returns the timings for summary.json; `run_seconds` is the wall
   /// time of the whole run, to report the share that drawing and waiting for the encoder took.
-  io::Json finish(double run_seconds) {
-    io::Json j = io::Json::object();
+  Json finish(double run_seconds) {
+    Json j = Json::object();
     if (video_) {
       const auto t0 = std::chrono::steady_clock::now();
       video_->finish();
@@ -246,7 +256,7 @@ class FrameRecorder {
   }
 
   /// Waits for the encoder and returns the timings for summary.json (FrameOutput::finish).
-  io::Json finish(double run_seconds) { return output_.finish(run_seconds); }
+  Json finish(double run_seconds) { return output_.finish(run_seconds); }
 
  private:
   void aim(const SceneView2D& view) {
@@ -288,7 +298,7 @@ class FrameRecorder {
     throw std::logic_error("FrameRecorder: this build has no rendering");
   }
   void capture(double, const SceneView2D&) {}
-  io::Json finish(double) { return io::Json(); }
+  Json finish(double) { return Json(); }
 };
 
 #endif

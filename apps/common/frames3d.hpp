@@ -42,7 +42,7 @@ class FrameRecorder3D {
     output_.push(renderer_.end_frame(), due, renderer_.last_frame_milliseconds());
   }
 
-  io::Json finish(double run_seconds) { return output_.finish(run_seconds); }
+  Json finish(double run_seconds) { return output_.finish(run_seconds); }
 
  private:
   void draw_floor(const SphereFloor& f, const Vector3&) {
@@ -85,7 +85,7 @@ class FrameRecorder3D {
   }
   template <class Floor>
   void capture(double, const scenes::SlidingModel<3, Floor>&, double) {}
-  io::Json finish(double) { return io::Json(); }
+  Json finish(double) { return Json(); }
 };
 
 #endif

@@ -61,8 +61,8 @@ class GasFrameRecorder {
   }
 
   /// Waits for the encoder; timings for summary.json.
-  io::Json finish(double run_seconds) {
-    io::Json j = output_.finish(run_seconds);
+  Json finish(double run_seconds) {
+    Json j = output_.finish(run_seconds);
     j["sphere_radius_drawn_times_true"] = radius_scale_;
     return j;
   }
@@ -85,7 +85,7 @@ class GasFrameRecorder {
     throw std::logic_error("GasFrameRecorder: this build has no rendering");
   }
   void draw(const event_driven::HardSphereGas<3>&) {}
-  io::Json finish(double) { return io::Json(); }
+  Json finish(double) { return Json(); }
 };
 
 #endif

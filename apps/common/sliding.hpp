@@ -10,7 +10,7 @@
 #include <springs/experiments/slide.hpp>
 #include <springs/experiments/slide_sweep.hpp>
 #include <springs/io/csv_writer.hpp>
-#include <springs/io/json.hpp>
+#include "json.hpp"
 #include <springs/scenes/sliding_object.hpp>
 
 #include <filesystem>
@@ -99,10 +99,18 @@ inline void apply_slide_options(const SlideOptionText& text, scenes::SlidingObje
 }
 
 /// Plans the time step (--dt auto, substeps, refusal) and writes the dt used back into `text`
-/// (for summary.json); call before any output.
+/// (for summary.json); call before any output. Refuses a start that is not finite, a stability
+/// estimate that under- or overflows, and too few (or overflowing) steps.
 template <int Dim, class Floor>
 TimeStepPlan plan_slide(const scenes::SlidingObjectDefinition& d, experiments::SlideSettings& s, SlideOptionText& text) {
+  const auto model = scenes::make_sliding_object<Dim, Floor>(d);
+  check_finite_start(model, "the sliding object");
   const TimeStepPlan plan = experiments::plan_slide_time_step<Dim, Floor>(d, s);
+  if (!model.forces.template get<SpringForce>().springs.empty() && !(plan.estimate.omega_max > 0.0)) {
+    throw UsageError("the sliding object: the stability estimate underflows: the parameters (--ks, --kd, --mass) are "
+                     "too extreme to simulate");
+  }
+  step_count(s.t_end, plan.dt_used, "--t-end");  // refuses too few steps, or so many they overflow
   s.step.dt = plan.dt;
   s.step.automatic = false;
   text.dt.value = plan.dt;
@@ -141,8 +149,8 @@ struct SlideFrames2D {
   }
 };
 
-inline io::Json friction_json(const analysis::FrictionFit& f) {
-  io::Json j = io::Json::object();
+inline Json friction_json(const analysis::FrictionFit& f) {
+  Json j = Json::object();
   j["mu"] = f.mu;
   j["mu_error"] = f.mu_error;
   j["mu_error_independent_samples"] = f.fit.slope_error / (f.g > 0.0 ? f.g : 1.0);
@@ -159,8 +167,8 @@ inline io::Json friction_json(const analysis::FrictionFit& f) {
   return j;
 }
 
-inline io::Json phases_json(const analysis::SlidingPhases& p) {
-  io::Json j = io::Json::object();
+inline Json phases_json(const analysis::SlidingPhases& p) {
+  Json j = Json::object();
   j["t_begin"] = p.t_begin;
   j["deceleration_end"] = p.t_break;
   j["t_end"] = p.t_end;
@@ -172,8 +180,8 @@ inline io::Json phases_json(const analysis::SlidingPhases& p) {
   return j;
 }
 
-inline io::Json energies_json(const Energies& e, double internal, double translational) {
-  io::Json j = io::Json::object();
+inline Json energies_json(const Energies& e, double internal, double translational) {
+  Json j = Json::object();
   j["kinetic"] = e.kinetic;
   j["translational_kinetic"] = translational;
   j["internal_kinetic"] = internal;
@@ -190,8 +198,8 @@ std::vector<double> to_list(const Vector<Dim>& v) {
 
 /// The results of one slide for summary.json.
 template <int Dim>
-io::Json slide_json(const experiments::SlideOutcome<Dim>& o, const scenes::SlidingObjectDefinition& d) {
-  io::Json j = io::Json::object();
+Json slide_json(const experiments::SlideOutcome<Dim>& o, const scenes::SlidingObjectDefinition& d) {
+  Json j = Json::object();
   j["end"] = o.end;
   j["time_reached"] = o.run.time;
   j["first_contact_time"] = o.first_contact_time;
@@ -205,7 +213,7 @@ io::Json slide_json(const experiments::SlideOutcome<Dim>& o, const scenes::Slidi
   j["rotation_max"] = o.angle_max;
   j["tumbled"] = o.tumbled();
   j["impulse"] = to_list<Dim>(o.impulse);
-  io::Json en = io::Json::object();
+  Json en = Json::object();
   en["initial"] = energies_json(o.initial, o.internal_initial, o.translational_initial);
   en["final"] = energies_json(o.final, o.internal_final, o.translational_final);
   en["max_total_drift"] = o.max_energy_drift;
@@ -270,7 +278,7 @@ const std::vector<experiments::CsvColumn<experiments::SweepRun<Dim>>>& sweep_col
 template <int Dim, class Floor>
 int slide_sweep_main(const scenes::SlidingObjectDefinition& d, const experiments::SlideSettings& s,
                      const TimeStepPlan& plan, const std::vector<double>& speeds, long surfaces, long threads_option,
-                     const std::filesystem::path& out, io::Json summary) {
+                     const std::filesystem::path& out, Json summary) {
   const unsigned threads =
       threads_option > 0 ? static_cast<unsigned>(threads_option) : std::max(1U, std::thread::hardware_concurrency());
   const auto r = experiments::run_slide_sweep<Dim, Floor>(d, s, plan, speeds, surfaces, threads);
@@ -287,9 +295,9 @@ int slide_sweep_main(const scenes::SlidingObjectDefinition& d, const experiments
   std::cout << "sweep: " << surfaces << " floors per v0, " << r.threads << " threads, " << r.wall_seconds << " s; "
             << r.finished << " of " << r.runs.size() << " runs finished" << (r.partial ? " (PARTIAL: interrupted)" : "")
             << "\n";
-  io::Json groups = io::Json::array();
+  Json groups = Json::array();
   for (const auto& g : r.groups) {
-    io::Json j = io::Json::object();
+    Json j = Json::object();
     j["v0"] = g.v0;
     j["runs"] = g.runs;
     if (g.runs == 0) {  // interrupted before any run of this speed finished: no statistics
@@ -304,7 +312,7 @@ int slide_sweep_main(const scenes::SlidingObjectDefinition& d, const experiments
     std::cout << "  v0 = " << g.v0 << ": mu = " << g.mu_mean << " (sd " << g.mu_sd << " over " << g.runs
               << " floors, standard error of the mean " << g.mu_mean_error << ")\n";
   }
-  io::Json dep = io::Json::object();
+  Json dep = Json::object();
   std::ostringstream answer;
   if (r.has_dependence) {
     const auto& ci = r.dependence;
@@ -323,7 +331,7 @@ int slide_sweep_main(const scenes::SlidingObjectDefinition& d, const experiments
   dep["answer"] = answer.str();
   std::cout << answer.str() << "\n";
 
-  io::Json& res = summary["results"];
+  Json& res = summary["results"];
   res["mode"] = "sweep";
   res["csv"] = "sweep.csv";
   res["surfaces"] = surfaces;
@@ -338,7 +346,7 @@ int slide_sweep_main(const scenes::SlidingObjectDefinition& d, const experiments
   res["failed_runs"] = r.failed;
   res["untrusted_fits"] = r.untrusted;
   summary["status"] = r.partial ? "interrupted" : "completed";
-  summary.save((out / "summary.json").string());
+  app::save_summary(out, summary);
   std::cout << "wrote " << (out / "sweep.csv").string() << " and " << (out / "summary.json").string() << "\n";
   return r.partial ? exit_interrupted : exit_ok;
 }

@@ -4,7 +4,6 @@
 /// refusal of an unstable step unless forced, in one function returning one plan.
 
 #include <springs/integrators/integrator.hpp>
-#include <springs/io/json.hpp>
 #include <springs/stability.hpp>
 
 #include <algorithm>
@@ -55,6 +54,13 @@ struct TimeStepPlan {
 ///   otherwise the request's substeps, and dt/substeps at or above the limit is refused with
 ///     std::invalid_argument (exit 2 in the apps) naming the limit and the ways out, unless force.
 inline TimeStepPlan plan_time_step(IntegratorKind kind, const StabilityEstimate& est, const TimeStepRequest& r) {
+  if (!std::isfinite(est.omega_max) || !std::isfinite(est.damping_rate)) {
+    std::ostringstream msg;
+    msg << "the scene's stiffest mode is not finite (omega_max = " << est.omega_max << "/time, damping rate "
+        << est.damping_rate << "/time): the spring constants, damping or masses are too extreme to simulate; "
+           "use values whose ratios (ks/m, kd/m) stay well within the range of double";
+    throw std::invalid_argument(msg.str());
+  }
   TimeStepPlan p;
   p.estimate = est;
   p.integrator = kind;
@@ -111,22 +117,6 @@ inline std::string time_step_report(const TimeStepPlan& p) {
   if (p.substeps > 1) s << " in " << p.substeps << " substeps of " << p.dt_used;
   if (p.forced) s << " (ABOVE the limit: --force)";
   return s.str();
-}
-
-inline io::Json time_step_json(const TimeStepPlan& p) {
-  io::Json j = io::Json::object();
-  j["omega_max"] = p.estimate.omega_max;
-  j["damping_rate"] = p.estimate.damping_rate;
-  j["leapfrog_dt_limit"] = p.estimate.leapfrog_dt;
-  j["integrator"] = integrator_name(p.integrator);
-  j["dt_limit"] = p.limit;
-  j["dt"] = p.dt;
-  j["substeps"] = p.substeps;
-  j["dt_used"] = p.dt_used;
-  j["auto"] = p.automatic;
-  j["safety_fraction"] = auto_time_step_fraction;
-  j["forced"] = p.forced;
-  return j;
 }
 
 }  // namespace springs
