@@ -96,10 +96,9 @@ int main(int argc, char** argv) {
     p.add("wall-speed", d.compression.wall_speed, "(b) speed u of every wall inward; the side shrinks at 2u", "m/s",
           app::Range::positive(3000.0));
     p.add("samples", d.compression.samples, "(b) rows of T against the side", "rows", app::Range::closed(1, 1e6));
-    p.add_text("sweep-speeds", d.sweep_speeds, "(b) also run these wall speeds [m/s], comma-separated, for T_final/T_0 against u",
-               [](const std::string& text) {
-                 if (!text.empty()) app::number_list(text, app::Range::positive(3000.0));
-               });
+    p.add_optional_text("sweep-speeds", d.sweep_speeds,
+                        "(b) also run these wall speeds [m/s], comma-separated, for T_final/T_0 against u",
+                        [](const std::string& text) { app::number_list(text, app::Range::positive(3000.0)); });
     p.add("radius-scale", d.radius_scale, "frames: draw the spheres this many times their radius", "1", app::Range::closed(1, 100));
     p.add_text("out", d.out, "output folder");
     d.frames.speed = 1e-9;  // 1 ns of gas per second of video

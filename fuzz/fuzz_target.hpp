@@ -14,14 +14,15 @@ namespace springs::fuzz {
 
 struct Options {
   scenes::SlidingObjectDefinition object;
-  app::SlideSettings settings;
+  experiments::SlideSettings settings;
+  app::SlideOptionText text;
   app::FrameOptions frames;
   std::string speeds = "3,5,7";
   std::string out = "out/fuzz";
   app::Parameters parameters{"fuzz", "fuzz target"};
 
   Options() {
-    app::add_slide_options(parameters, object, settings);
+    app::add_slide_options(parameters, object, settings, text, 3);
     app::add_frame_options(parameters, frames);
     parameters.add_text("sweep-v0", speeds, "speeds",
                         [](const std::string& text) { app::number_list(text, {0.0, 1000.0, true, false}, 2); });

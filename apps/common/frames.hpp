@@ -62,7 +62,7 @@ inline void add_frame_options(Parameters& p, FrameOptions& f) {
   p.add_text("size", f.size, "frame size WxH in pixels, each even and in [16, 7680]",
              [](const std::string& text) { parse_frame_size(text); });
   p.add("supersample", f.supersample, "anti-aliasing factor per axis (1 = off)", "1", Range::closed(1, 4));
-  p.add_text("video", f.video, "write the frames as one H.264 video FILE.mp4 through ffmpeg instead of PNG files");
+  p.add_optional_text("video", f.video, "write the frames as one H.264 video FILE.mp4 through ffmpeg instead of PNG files");
 }
 
 /// Whether `program` is an executable file in a directory of PATH.

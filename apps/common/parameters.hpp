@@ -361,6 +361,14 @@ class Parameters {
     entries_.push_back(Entry{name, "", &target, {}, {}, std::move(check), opt, {}, {}});
   }
 
+  /// A text parameter whose empty value (the default) means "not asked for", e.g. --video FILE;
+  /// a given value is checked as by add_text.
+  void add_optional_text(const std::string& name, std::string& target, const std::string& help,
+                         TextCheck check = {}) {
+    auto* opt = app_.add_option("--" + name, target, help + " (default: none)");
+    entries_.push_back(Entry{name, "", &target, {}, {}, std::move(check), opt, {}, {}, true});
+  }
+
   /// An on/off switch: --name / --no-name.
   void add_flag(const std::string& name, bool& target, const std::string& help) {
     auto* opt = app_.add_flag("--" + name + ",!--no-" + name, target,
@@ -464,6 +472,7 @@ class Parameters {
     CLI::Option* option = nullptr;
     Source source = Source::default_value;
     std::string where;  ///< "option --name" or "scenario FILE line N: key 'name'", for messages
+    bool may_be_empty = false;  ///< a text whose empty value means "off" (add_optional_text)
   };
 
   /// An option whose text `parse` converts (throwing InvalidValue), so that every number goes
@@ -538,8 +547,8 @@ class Parameters {
         }
         if (!ok) fail(shown_text(**s), list);
       } else {
-        if ((*s)->empty()) fail("''", "a non-empty text");
-        if (e.text_check) {
+        if ((*s)->empty() && !e.may_be_empty) fail("''", "a non-empty text");
+        if (e.text_check && !(*s)->empty()) {
           try {
             e.text_check(**s);
           } catch (const InvalidValue& x) {
