@@ -23,6 +23,7 @@ using Catch::Matchers::WithinRel;
 using springs::testing::energy_series;
 using springs::testing::global_error;
 using springs::testing::Oscillator;
+using springs::testing::peak_amplitude;
 
 namespace {
 
@@ -155,26 +156,6 @@ TEST_CASE("Stability limits of every integrator match their closed forms", "[sta
   CHECK_THAT(stable_time_step<LeapFrog>(0.0, 4.0), WithinRel(0.5, 1e-6));
   CHECK_THAT(stable_time_step<RungeKutta4>(0.0, 4.0), WithinRel(2.785293563 / 4.0, 1e-6));
 }
-
-namespace {
-
-/// Runs the oscillator (L = 1000 so that it never reaches |r| = 0, where the axis would flip)
-/// for `steps` steps of dt; returns the largest |x - L| / A, stopping once it passes 1e3.
-template <class I>
-double peak_amplitude(Oscillator osc, double dt, long steps) {
-  osc.L = 1000.0;
-  auto model = osc.model();
-  I integrator;
-  integrator.start(model, dt);
-  double peak = 1.0;
-  for (long n = 0; n < steps && peak < 1e3; ++n) {
-    integrator.step(model, dt);
-    peak = std::max(peak, std::abs(model.system.x(1, 0) - osc.L) / osc.A);
-  }
-  return peak;
-}
-
-}  // namespace
 
 TEMPLATE_TEST_CASE("The predicted stability limit separates bounded from growing runs", "[stability][integrator]",
                    LeapFrog, SymplecticEuler, VelocityVerlet, RungeKutta4, ForestRuth, ExplicitEuler) {

@@ -147,10 +147,15 @@ double mode_amplification(double omega, double c, double dt) {
 ///   euler:        0 undamped, c/omega^2 damped (c < 2 omega), 2/c overdamped;
 ///   rk4:          2 sqrt(2)/omega = 2.828/omega undamped, 2.785/c overdamped;
 ///   forest-ruth:  1.573/omega undamped;
-///   backward-euler: infinity.
+///   blanes-moan4: 5.027/omega undamped (6 force evaluations: 0.84/omega per evaluation);
+///   blanes-moan6: 9.074/omega undamped (11 evaluations: 0.82/omega per evaluation);
+///   dopri5-fixed: 0.997/omega undamped (|R(iy)| = 1 + 3e-3 at y = 1.5: weakly unstable beyond),
+///       3.307/c overdamped;
+///   backward-euler and the adaptive dopri5: infinity (dopri5 keeps its internal step inside
+///       the stability region itself, embedded_runge_kutta.hpp, so any output interval is fine).
 template <class I>
 double stable_time_step(double omega, double c) {
-  if constexpr (I::unconditionally_stable) {
+  if constexpr (I::unconditionally_stable || is_adaptive_v<I>) {
     return std::numeric_limits<double>::infinity();
   } else {
     const double rate = std::max(omega, c);

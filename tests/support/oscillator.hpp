@@ -6,6 +6,7 @@
 #include <springs/model.hpp>
 #include <springs/simulation.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -70,6 +71,22 @@ double global_error(const Oscillator& osc, double dt, double T = 10.0) {
   rs.sample_every = rs.steps;
   run(model, integrator, rs, [](long, double) { return true; });
   return std::abs(model.system.x(1, 0) - osc.x(T));
+}
+
+/// Runs the oscillator (L = 1000 so that it never reaches |r| = 0, where the axis would flip)
+/// for `steps` steps of dt; returns the largest |x - L| / A, stopping once it passes 1e3.
+template <class I>
+double peak_amplitude(Oscillator osc, double dt, long steps) {
+  osc.L = 1000.0;
+  auto model = osc.model();
+  I integrator;
+  integrator.start(model, dt);
+  double peak = 1.0;
+  for (long n = 0; n < steps && peak < 1e3; ++n) {
+    integrator.step(model, dt);
+    peak = std::max(peak, std::abs(model.system.x(1, 0) - osc.L) / osc.A);
+  }
+  return peak;
 }
 
 }  // namespace springs::testing

@@ -24,8 +24,18 @@
 /// | rk4              | 4     | no         | no         | 4                 | dt < 2.828/omega      |
 /// | forest-ruth      | 4 (1 with damping) | yes | yes   | 3                 | dt < 1.573/omega      |
 /// | backward-euler   | 1     | no         | no         | 1 + Newton steps  | every dt              |
+/// | blanes-moan4     | 4 (1 with damping) | yes | yes   | 6                 | dt < 5.03/omega       |
+/// | blanes-moan6     | 6 (1 with damping) | yes | yes   | 11                | dt < 9.07/omega       |
+/// | dopri5           | 5, adaptive (atol, rtol) | no | no | 6 per accepted step | its controller keeps h stable |
+///
+/// Adaptive integrators (dopri5) have `static constexpr bool adaptive = true`, the tolerances
+/// absolute_tolerance and relative_tolerance, and statistics() (accepted and rejected steps);
+/// their step(model, dt) advances by the output interval dt with internal steps of their own
+/// and dense output (embedded_runge_kutta.hpp). is_adaptive_v<I> tells them apart.
 
 #include <springs/integrators/backward_euler.hpp>
+#include <springs/integrators/blanes_moan.hpp>
+#include <springs/integrators/dormand_prince.hpp>
 #include <springs/integrators/explicit_euler.hpp>
 #include <springs/integrators/forest_ruth.hpp>
 #include <springs/integrators/leapfrog.hpp>
@@ -35,17 +45,38 @@
 
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace springs {
 
-enum class IntegratorKind { leapfrog, euler, symplectic_euler, verlet, rk4, forest_ruth, backward_euler };
+enum class IntegratorKind {
+  leapfrog,
+  euler,
+  symplectic_euler,
+  verlet,
+  rk4,
+  forest_ruth,
+  backward_euler,
+  blanes_moan4,
+  blanes_moan6,
+  dopri5
+};
+
+/// Whether integrator I controls its own internal step (has `adaptive = true`).
+template <class I, class = void>
+struct is_adaptive : std::false_type {};
+template <class I>
+struct is_adaptive<I, std::enable_if_t<I::adaptive>> : std::true_type {};
+template <class I>
+inline constexpr bool is_adaptive_v = is_adaptive<I>::value;
 
 /// Every kind, leap-frog (the default) first.
 inline std::vector<IntegratorKind> integrator_kinds() {
   return {IntegratorKind::leapfrog,    IntegratorKind::euler,       IntegratorKind::symplectic_euler,
           IntegratorKind::verlet,      IntegratorKind::rk4,         IntegratorKind::forest_ruth,
-          IntegratorKind::backward_euler};
+          IntegratorKind::backward_euler, IntegratorKind::blanes_moan4, IntegratorKind::blanes_moan6,
+          IntegratorKind::dopri5};
 }
 
 /// Calls fn(integrator) with a fresh integrator of the chosen kind; fn is instantiated once per
@@ -59,6 +90,9 @@ decltype(auto) with_integrator(IntegratorKind kind, Fn&& fn) {
     case IntegratorKind::rk4: return fn(RungeKutta4{});
     case IntegratorKind::forest_ruth: return fn(ForestRuth{});
     case IntegratorKind::backward_euler: return fn(BackwardEuler{});
+    case IntegratorKind::blanes_moan4: return fn(BlanesMoan4{});
+    case IntegratorKind::blanes_moan6: return fn(BlanesMoan6{});
+    case IntegratorKind::dopri5: return fn(DormandPrince5{});
     case IntegratorKind::leapfrog: break;
   }
   return fn(LeapFrog{});
