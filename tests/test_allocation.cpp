@@ -69,9 +69,12 @@ TEST_CASE("The step loop does not allocate, for every integrator and scene", "[a
       scenes::SlidingObjectDefinition slide;
       auto sliding = scenes::make_sliding_object(slide);
       CHECK(allocations_in_steps(sliding, integrator, 1e-3, 500) == 0);
-      auto three = scenes::make_three_particles({});
-      auto fresh = integrator;
-      CHECK(allocations_in_steps(three, fresh, 0.1, 500) == 0);
+      // The adaptive pairs refuse ex1's random force (not smooth: test_integrators_optimised.cpp).
+      if constexpr (!is_adaptive_v<decltype(integrator)>) {
+        auto three = scenes::make_three_particles({});
+        auto fresh = integrator;
+        CHECK(allocations_in_steps(three, fresh, 0.1, 500) == 0);
+      }
       return 0;
     });
   }

@@ -8,6 +8,7 @@
 #include <springs/integrators/integrator.hpp>
 #include <springs/model.hpp>
 #include <springs/scenes/sliding_object.hpp>
+#include <springs/scenes/three_particles.hpp>
 #include <springs/scenes/two_body.hpp>
 #include <springs/simulation.hpp>
 #include <springs/stability.hpp>
@@ -40,8 +41,8 @@ double error_ratio(const Oscillator& osc, double dt) {
 
 /// Runs the adaptive integrator on `model` with outputs every `out` to time T; returns the
 /// largest |observed - expected(t)| over all outputs.
-template <class M, class Expected>
-double adaptive_worst_error(M& model, DormandPrince5& integrator, double out, double T, Expected&& error_at) {
+template <class M, class I, class Expected>
+double adaptive_worst_error(M& model, I& integrator, double out, double T, Expected&& error_at) {
   RunSettings rs;
   rs.dt = out;
   rs.steps = std::lround(T / out);
@@ -63,23 +64,29 @@ TEST_CASE("Blanes-Moan compositions converge at orders 4 and 6, Dormand-Prince a
   // and 0.2 % (order 6, omega dt = 0.4): the bounds below are 2-4 times those.
   for (double dt : {0.1, 0.05}) CHECK_THAT(error_ratio<BlanesMoan4>(osc, dt), WithinAbs(16.0, 0.3));
   for (double dt : {0.2, 0.1}) CHECK_THAT(error_ratio<BlanesMoan6>(osc, dt), WithinAbs(64.0, 1.0));
-  // Dormand-Prince at fixed step: its stability polynomial R(z) = sum_{k<=5} z^k/k! + z^6/600
-  // gives the local error R(z) - e^z = z^6/3600 (1 - 1.71 z) + O(z^8) at z = i omega dt: the
-  // leading term is an amplitude error, the next one a phase error, one power of omega dt
-  // higher. At T = 10 the measured x - L = A cos(20) weighs a phase error tan(20) = 2.24 times
-  // more than an amplitude error, so e(dt) = C h^5 (1 + k h), k = 1.71 * 2.24 = 3.8, h = omega dt,
-  // and the ratio is 32 (1 + k h)/(1 + k h/2): 40.8 at dt = 0.1, 37.1 at dt = 0.05 (measured
-  // 40.0 and 36.9). The next terms, (k h)^2 / 4 relative, allow +-1.5.
-  const auto dopri_ratio = [&](double dt) {
-    const double kh = 3.8 * osc.omega() * dt;
-    return 32.0 * (1.0 + kh) / (1.0 + 0.5 * kh);
+  // The 5(4) pairs at fixed step. Their principal (h^5) error is small by design, so the next
+  // term is large at these steps: for Dormand-Prince, R(z) = sum_{k<=5} z^k/k! + z^6/600 gives
+  // the local error z^6/3600 (1 - 1.71 z) at z = i omega dt, an amplitude error followed by a
+  // phase error one power higher. So e(dt) = C h^5 (1 + k h), and the ratio r(h) = e(h)/e(h/2)
+  // = 32 (1 + x)/(1 + x/2), x = k h. Fitting x to r at one dt predicts r at dt/2:
+  // 32 (1 + x/2)/(1 + x/4). With order 4 or 6 the fit would be off by 16 or more. The
+  // model leaves out O(x^2) terms: measured deviations 0.3 (dopri5) and 0.3 (tsit5), allowed 1.
+  const auto predicted_next_ratio = [](double r) {
+    const double x = (r / 32.0 - 1.0) / (1.0 - r / 64.0);
+    return 32.0 * (1.0 + 0.5 * x) / (1.0 + 0.25 * x);
   };
-  CHECK_THAT(error_ratio<DormandPrince5Fixed>(osc, 0.1), WithinAbs(dopri_ratio(0.1), 1.5));
-  CHECK_THAT(error_ratio<DormandPrince5Fixed>(osc, 0.05), WithinAbs(dopri_ratio(0.05), 1.5));
+  const double dopri = error_ratio<DormandPrince5Fixed>(osc, 0.1);
+  CHECK_THAT(error_ratio<DormandPrince5Fixed>(osc, 0.05), WithinAbs(predicted_next_ratio(dopri), 1.0));
+  const double tsit = error_ratio<Tsitouras5Fixed>(osc, 0.05);
+  CHECK_THAT(error_ratio<Tsitouras5Fixed>(osc, 0.025), WithinAbs(predicted_next_ratio(tsit), 1.0));
+  // Tsitouras's smaller principal error: 3 to 4 times below Dormand-Prince at the same dt
+  // (measured 3.3 and 4.7 at dt = 0.1 and 0.025).
+  for (double dt : {0.1, 0.025}) CHECK(global_error<Tsitouras5Fixed>(osc, dt) < 0.5 * global_error<DormandPrince5Fixed>(osc, dt));
   // Still far above round-off (~1e-13 over 10^3 steps) at the smallest dt of each pair
-  // (2.8e-11 and 2.5e-10).
+  // (2.8e-11, 2.5e-10 and 1.2e-12 at 1250 steps).
   CHECK(global_error<BlanesMoan6>(osc, 0.1) > 1e-12);
   CHECK(global_error<DormandPrince5Fixed>(osc, 0.025) > 1e-11);
+  CHECK(global_error<Tsitouras5Fixed>(osc, 0.0125) > 1e-12);
 }
 
 TEST_CASE("Blanes-Moan order 4 beats Forest-Ruth at equal force evaluations", "[integrator][optimised]") {
@@ -134,9 +141,15 @@ TEST_CASE("Stability limits of the new methods from their amplification matrices
   CHECK_THAT(stable_time_step<BlanesMoan6>(1.0, 0.0), WithinRel(9.074, 1e-3));
   CHECK_THAT(stable_time_step<DormandPrince5Fixed>(1.0, 0.0), WithinRel(0.997, 1e-3));
   CHECK_THAT(stable_time_step<DormandPrince5Fixed>(0.0, 1.0), WithinRel(3.307, 1e-3));
-  // The adaptive method keeps its own internal step stable: any output interval is allowed.
+  CHECK_THAT(stable_time_step<Tsitouras5Fixed>(1.0, 0.0), WithinRel(0.478, 1e-3));
+  CHECK_THAT(stable_time_step<Tsitouras5Fixed>(0.0, 1.0), WithinRel(3.507, 1e-3));
+  // The tableaus' stiffness caps are the real-axis ends of these regions (to 1 %).
+  CHECK_THAT(detail::DormandPrince54Tableau::stability_radius, WithinRel(stable_time_step<DormandPrince5Fixed>(0.0, 1.0), 0.01));
+  CHECK_THAT(detail::Tsitouras54Tableau::stability_radius, WithinRel(stable_time_step<Tsitouras5Fixed>(0.0, 1.0), 0.01));
+  // The adaptive methods keep their own internal step stable: any output interval is allowed.
   CHECK(std::isinf(stable_time_step<DormandPrince5>(1.0, 0.0)));
   CHECK(std::isinf(stable_time_step(IntegratorKind::dopri5, 1.0, 0.0)));
+  CHECK(std::isinf(stable_time_step(IntegratorKind::tsit5, 1.0, 0.0)));
 }
 
 TEMPLATE_TEST_CASE("The compositions' predicted limit separates bounded from growing runs",
@@ -150,15 +163,15 @@ TEMPLATE_TEST_CASE("The compositions' predicted limit separates bounded from gro
   CHECK(peak_amplitude<TestType>(osc, 1.01 * limit, 10000) >= 1e3);
 }
 
-TEST_CASE("Dormand-Prince adaptive meets its tolerance on the oscillator at every output time",
-          "[integrator][adaptive]") {
+TEMPLATE_TEST_CASE("Adaptive 5(4) pairs meet their tolerance on the oscillator at every output time",
+                   "[integrator][adaptive]", DormandPrince5, Tsitouras5) {
   const Oscillator osc;
   const double T = 10.0;
   std::vector<double> errors;
   for (double tol : {1e-4, 1e-6, 1e-8, 1e-10}) {
     INFO("tol = " << tol);
     auto model = osc.model();
-    DormandPrince5 integrator;
+    TestType integrator;
     integrator.absolute_tolerance = integrator.relative_tolerance = tol;
     // Outputs every 0.01: most come from the dense output, between accepted steps.
     const double worst = adaptive_worst_error(model, integrator, 0.01, T,
@@ -169,7 +182,7 @@ TEST_CASE("Dormand-Prince adaptive meets its tolerance on the oscillator at ever
     // accepted steps, and the dense output (order 4) errs by less than a step's error bound.
     CHECK(worst <= tol * 2.3 * static_cast<double>(st.accepted + 1));
     CHECK(st.accepted > 0);
-    CHECK(st.accepted < 2000);  // 366 at 1e-10
+    CHECK(st.accepted < 2000);  // dopri5 366, tsit5 323 at 1e-10
     // 6 force evaluations per attempted step (FSAL) plus start(): 1 + Hairer's first-step
     // estimate.
     CHECK(st.force_evaluations == 6 * (st.accepted + st.rejected) + 2);
@@ -184,8 +197,8 @@ TEST_CASE("Dormand-Prince adaptive meets its tolerance on the oscillator at ever
   }
 }
 
-TEST_CASE("Dormand-Prince adaptive meets its tolerance on the rotating spring's circular orbit",
-          "[integrator][adaptive][two_body]") {
+TEMPLATE_TEST_CASE("Adaptive 5(4) pairs meet their tolerance on the rotating spring's circular orbit",
+                   "[integrator][adaptive][two_body]", DormandPrince5, Tsitouras5) {
   // Two unit masses at separation l on a spring (ks = 10, L = 1), each moving at v = omega l/2
   // perpendicular to it: with ks (l - L) = mu l omega^2 (mu = 1/2) the spring's tension is the
   // centripetal force and the orbit is exactly circular: x_2 - x_1 = l (cos omega t, sin omega t).
@@ -196,7 +209,7 @@ TEST_CASE("Dormand-Prince adaptive meets its tolerance on the rotating spring's 
   for (double tol : {1e-5, 1e-9}) {
     INFO("tol = " << tol);
     auto model = scenes::make_two_body(d);
-    DormandPrince5 integrator;
+    TestType integrator;
     integrator.absolute_tolerance = integrator.relative_tolerance = tol;
     const double worst = adaptive_worst_error(model, integrator, 0.05, 10.0, [&](double t) {
       const Vector2 expected(d.separation * std::cos(omega * t), d.separation * std::sin(omega * t));
@@ -209,11 +222,12 @@ TEST_CASE("Dormand-Prince adaptive meets its tolerance on the rotating spring's 
   }
 }
 
-TEST_CASE("Dormand-Prince adaptive takes the same steps, to the bit, on the same inputs", "[integrator][adaptive]") {
+TEMPLATE_TEST_CASE("Adaptive 5(4) pairs take the same steps, to the bit, on the same inputs", "[integrator][adaptive]",
+                   DormandPrince5, Tsitouras5) {
   // The sliding object (springs, gravity, damping, circle contacts): every part of the control.
   const auto run_once = [](std::vector<double>& states, AdaptiveStatistics& stats) {
     auto model = scenes::make_sliding_object({});
-    DormandPrince5 integrator;
+    TestType integrator;
     integrator.absolute_tolerance = integrator.relative_tolerance = 1e-6;
     RunSettings rs;
     rs.dt = 0.01;
@@ -236,9 +250,10 @@ TEST_CASE("Dormand-Prince adaptive takes the same steps, to the bit, on the same
   CHECK(sa.force_evaluations == sb.force_evaluations);
 }
 
-TEST_CASE("Dormand-Prince adaptive resolves contacts on the output grid and reports them", "[integrator][adaptive]") {
+TEMPLATE_TEST_CASE("Adaptive 5(4) pairs resolve contacts on the output grid and report them", "[integrator][adaptive]",
+                   DormandPrince5, Tsitouras5) {
   auto model = scenes::make_sliding_object({});
-  DormandPrince5 integrator;
+  TestType integrator;
   integrator.absolute_tolerance = integrator.relative_tolerance = 1e-6;
   RunSettings rs;
   rs.dt = 0.01;
@@ -251,6 +266,22 @@ TEST_CASE("Dormand-Prince adaptive resolves contacts on the output grid and repo
   // most the output interval (steps in which a contact appeared were rejected and retried).
   CHECK(st.contact_steps > 0);
   CHECK(st.accepted >= st.contact_steps);
+  CHECK(st.largest_contact_step <= rs.dt * (1.0 + 1e-12));
   CHECK(st.force_evaluations > 0);
   CHECK(std::isfinite(model.system.x.sum()));
+}
+
+TEMPLATE_TEST_CASE("Adaptive 5(4) pairs stop with a clear error on ex1's random force", "[integrator][adaptive]",
+                   DormandPrince5, Tsitouras5) {
+  // The random force is drawn afresh at every evaluation: no step size meets a tolerance, so the
+  // step shrinks until max_steps_per_output (here 1000) and the run stops, naming the cause.
+  auto model = scenes::make_three_particles({});
+  TestType integrator;
+  integrator.max_steps_per_output = 1000;
+  RunSettings rs;
+  rs.dt = 0.1;
+  rs.steps = 10;
+  CHECK_THROWS_AS(run(model, integrator, rs, [](long, double) { return true; }), SimulationError);
+  CHECK_THROWS_WITH(run(model, integrator, rs, [](long, double) { return true; }),
+                    Catch::Matchers::Contains("not smooth in time") && Catch::Matchers::Contains("fixed-step"));
 }

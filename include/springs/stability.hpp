@@ -151,7 +151,8 @@ double mode_amplification(double omega, double c, double dt) {
 ///   blanes-moan6: 9.074/omega undamped (11 evaluations: 0.82/omega per evaluation);
 ///   dopri5-fixed: 0.997/omega undamped (|R(iy)| = 1 + 3e-3 at y = 1.5: weakly unstable beyond),
 ///       3.307/c overdamped;
-///   backward-euler and the adaptive dopri5: infinity (dopri5 keeps its internal step inside
+///   tsit5-fixed:  0.478/omega undamped, 3.507/c overdamped;
+///   backward-euler and the adaptive dopri5, tsit5: infinity (they keep their internal step inside
 ///       the stability region itself, embedded_runge_kutta.hpp, so any output interval is fine).
 template <class I>
 double stable_time_step(double omega, double c) {

@@ -7,10 +7,13 @@
 #include <springs/integrators/detail/scratch.hpp>
 #include <springs/integrators/step_controller.hpp>
 #include <springs/particle_system.hpp>
+#include <springs/simulation.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <type_traits>
 
 namespace springs {
@@ -25,6 +28,7 @@ struct AdaptiveStatistics {
   long force_evaluations = 0;  ///< compute_forces() calls
   double smallest_step = std::numeric_limits<double>::infinity();  ///< [time]
   double largest_step = 0.0;                                        ///< [time]
+  double largest_contact_step = 0.0;  ///< longest accepted step that ended in a contact [time]
 };
 
 /// y = (X, V), y' = g(y) = (V, M^{-1} F(X, V)), stages k_i = g(y + h sum_j a_ij k_j) of the
@@ -67,7 +71,13 @@ struct AdaptiveStatistics {
 /// and contacts are resolved on the output grid; statistics() counts both kinds of step.
 /// Dense output inside a contact step shows the smooth flow before the jump.
 ///
-/// Scratch: 2 s + 8 buffers of N x Dim values (s = stages), allocated in start().
+/// Non-smooth forces: the error control assumes a smooth right-hand side. A force that changes
+/// at every evaluation (the random force of ex1) makes every error estimate of the size of the
+/// force itself, so the step would shrink without end: after max_steps_per_output attempted
+/// steps in one output interval, or at a step below 1e-14 of the time, the run stops with a
+/// SimulationError (exit 3 in the apps) naming the time and this cause.
+///
+/// Scratch: 2 s + 6 buffers of N x Dim values (s = stages), allocated in start().
 template <class Tableau, bool Adaptive>
 class EmbeddedRungeKutta {
  public:
@@ -82,6 +92,7 @@ class EmbeddedRungeKutta {
   double max_step = std::numeric_limits<double>::infinity();  ///< largest internal step [time]
   double contact_step = 0.0;         ///< longest step accepted with a contact; 0 = the output dt [time]
   double stiffness_safety = 0.9;     ///< fraction of the stability boundary h |lambda| may reach [1]
+  long max_steps_per_output = 100000; ///< internal steps tried per output interval before giving up
   PIStepController controller;
 
   const AdaptiveStatistics& statistics() const { return stats_; }
@@ -114,7 +125,7 @@ class EmbeddedRungeKutta {
       buffer<Dim>(v_a) = s.v;
       velocity_stage<Dim>(0) = s.v;
       acceleration_stage<Dim>(0).noalias() = s.inverse_mass.asDiagonal() * s.f;
-      stages(model, dt, false);  // leaves X^{n+1}, V^{n+1} in system
+      stages<1>(model, dt, false);  // leaves X^{n+1}, V^{n+1} in system
       model.colliders.apply(s, dt);
       model.compute_forces();
       ++stats_.force_evaluations;
@@ -123,7 +134,8 @@ class EmbeddedRungeKutta {
       target_ += dt;
       const double contact_limit = contact_step > 0.0 ? contact_step : dt;
       // Round-off of the accumulated times must not cost a step of 1e-16.
-      while (target_ - t_b_ > 1e-12 * std::max(std::abs(target_), dt)) advance(model, contact_limit);
+      long tried = 0;
+      while (target_ - t_b_ > 1e-12 * std::max(std::abs(target_), dt)) advance(model, contact_limit, tried);
       interpolate<Dim>(model.system, (target_ - t_a_) / (t_b_ - t_a_));
     }
   }
@@ -139,10 +151,10 @@ class EmbeddedRungeKutta {
   static_assert(Tableau::c[S - 1] == 1.0, "the tableau must be FSAL (last stage at c = 1)");
   // Buffer indices: stage velocities (the X part of k_i) 0..S-1, stage accelerations (the V
   // part) S..2S-1, then the step's start, the last accepted state and its acceleration, the
-  // argument of stage S-1 (stiffness estimate) and the two parts of the error estimate.
+  // argument of stage S-1 (stiffness estimate).
   static constexpr int x_a = 2 * S, v_a = 2 * S + 1, x_b = 2 * S + 2, v_b = 2 * S + 3, a_b = 2 * S + 4,
-                       x_penultimate = 2 * S + 5, error_x = 2 * S + 6, error_v = 2 * S + 7;
-  static constexpr int count = 2 * S + 8;
+                       x_penultimate = 2 * S + 5;
+  static constexpr int count = 2 * S + 6;
 
   template <int Dim>
   Eigen::Map<Matrix<Dim>> buffer(int i) {
@@ -157,48 +169,83 @@ class EmbeddedRungeKutta {
     return buffer<Dim>(S + i);
   }
 
-  /// Stages 2..S from y_a = (x_a, v_a) and k_1 (stage 0 buffers): system ends at
-  /// y_a + h sum a_Sj k_j = y^{n+1} with the force there (k_S).
-  template <class M>
-  void stages(M& model, double h, bool keep_penultimate) {
-    constexpr int Dim = M::dimension;
-    auto& s = model.system;
-    for (int i = 1; i < S; ++i) {
-      s.x = buffer<Dim>(x_a);
-      s.v = buffer<Dim>(v_a);
-      for (int j = 0; j < i; ++j) {
-        const double w = h * Tableau::a[i][j];
-        if (w == 0.0) continue;
-        s.x.noalias() += w * velocity_stage<Dim>(j);
-        s.v.noalias() += w * acceleration_stage<Dim>(j);
+  /// out_x = x_a + sum_{j<Terms} w_j V_j and out_v = v_a + sum_{j<Terms} w_j A_j (V_j, A_j the
+  /// stage buffers) in one pass over the N Dim values; with Copy, also copy_v = out_v. Terms is
+  /// known at compile time, so the sum unrolls and the pass vectorises: one pass per stage
+  /// instead of one per term (Odeint's algebra fuses its sums the same way).
+  template <int Terms, bool Copy, int Dim>
+  void combine(const std::array<double, S>& w, double* out_x, double* out_v, double* copy_v) {
+    const Index n = buffer<Dim>(x_a).size();
+    const double* xa = buffer<Dim>(x_a).data();
+    const double* va = buffer<Dim>(v_a).data();
+    std::array<const double*, Terms> vs{}, as{};
+    for (int j = 0; j < Terms; ++j) {
+      vs[j] = velocity_stage<Dim>(j).data();
+      as[j] = acceleration_stage<Dim>(j).data();
+    }
+    for (Index k = 0; k < n; ++k) {
+      double sx = xa[k], sv = va[k];
+      for (int j = 0; j < Terms; ++j) {
+        sx += w[j] * vs[j][k];
+        sv += w[j] * as[j][k];
       }
-      if (keep_penultimate && i == S - 2) buffer<Dim>(x_penultimate) = s.x;
-      if (i == S - 1 && !Adaptive) return;  // the fixed step applies colliders before k_S
-      velocity_stage<Dim>(i) = s.v;
-      model.compute_forces();
-      ++stats_.force_evaluations;
-      acceleration_stage<Dim>(i).noalias() = s.inverse_mass.asDiagonal() * s.f;
+      out_x[k] = sx;
+      out_v[k] = sv;
+      if constexpr (Copy) copy_v[k] = sv;
     }
   }
 
-  /// Scaled RMS norm of the embedded error estimate of the step just taken (system = y^{n+1}).
+  /// Stages I..S from y_a = (x_a, v_a) and the stages before I: system ends at
+  /// y_a + h sum a_Sj k_j = y^{n+1}, with the force there (k_S) when adaptive; the fixed step
+  /// stops before that force, so that colliders act first.
+  template <int I, class M>
+  void stages(M& model, double h, bool keep_penultimate) {
+    if constexpr (I < S) {
+      constexpr int Dim = M::dimension;
+      constexpr bool fixed_last = I == S - 1 && !Adaptive;
+      auto& s = model.system;
+      std::array<double, S> w{};
+      for (int j = 0; j < I; ++j) w[j] = h * Tableau::a[I][j];
+      combine<I, !fixed_last, Dim>(w, s.x.data(), s.v.data(), velocity_stage<Dim>(I).data());
+      if (keep_penultimate && I == S - 2) buffer<Dim>(x_penultimate) = s.x;
+      if constexpr (!fixed_last) {
+        model.compute_forces();
+        ++stats_.force_evaluations;
+        acceleration_stage<Dim>(I).noalias() = s.inverse_mass.asDiagonal() * s.f;
+        stages<I + 1>(model, h, keep_penultimate);
+      }
+    }
+  }
+
+  /// Scaled RMS norm of the embedded error estimate of the step just taken (system = y^{n+1}),
+  /// err_i = h sum_j e_j k_j, in one pass.
   template <int Dim>
   double error_norm(const ParticleSystem<Dim>& s, double h) {
-    auto ex = buffer<Dim>(error_x);
-    auto ev = buffer<Dim>(error_v);
-    ex.noalias() = (h * Tableau::e[0]) * velocity_stage<Dim>(0);
-    ev.noalias() = (h * Tableau::e[0]) * acceleration_stage<Dim>(0);
-    for (int j = 1; j < S; ++j) {
-      if (Tableau::e[j] == 0.0) continue;
-      ex.noalias() += (h * Tableau::e[j]) * velocity_stage<Dim>(j);
-      ev.noalias() += (h * Tableau::e[j]) * acceleration_stage<Dim>(j);
+    const Index n = s.x.size();
+    const double* xa = buffer<Dim>(x_a).data();
+    const double* va = buffer<Dim>(v_a).data();
+    const double* x1 = s.x.data();
+    const double* v1 = s.v.data();
+    std::array<const double*, S> vs{}, as{};
+    std::array<double, S> e{};
+    for (int j = 0; j < S; ++j) {
+      vs[j] = velocity_stage<Dim>(j).data();
+      as[j] = acceleration_stage<Dim>(j).data();
+      e[j] = h * Tableau::e[j];
     }
-    const auto x0 = buffer<Dim>(x_a);
-    const auto v0 = buffer<Dim>(v_a);
     const double atol = absolute_tolerance, rtol = relative_tolerance;
-    const double sum_x = (ex.array() / (atol + rtol * x0.array().abs().max(s.x.array().abs()))).square().sum();
-    const double sum_v = (ev.array() / (atol + rtol * v0.array().abs().max(s.v.array().abs()))).square().sum();
-    return std::sqrt((sum_x + sum_v) / static_cast<double>(2 * s.x.size()));
+    double sum = 0.0;
+    for (Index k = 0; k < n; ++k) {
+      double ex = 0.0, ev = 0.0;
+      for (int j = 0; j < S; ++j) {
+        ex += e[j] * vs[j][k];
+        ev += e[j] * as[j][k];
+      }
+      ex /= atol + rtol * std::max(std::abs(xa[k]), std::abs(x1[k]));
+      ev /= atol + rtol * std::max(std::abs(va[k]), std::abs(v1[k]));
+      sum += ex * ex + ev * ev;
+    }
+    return std::sqrt(sum / static_cast<double>(2 * n));
   }
 
   /// |lambda| of the dominant mode from the last two stages:
@@ -214,7 +261,7 @@ class EmbeddedRungeKutta {
 
   /// One accepted step from y_b (rejecting as often as needed).
   template <class M>
-  void advance(M& model, double contact_limit) {
+  void advance(M& model, double contact_limit, long& tried) {
     constexpr int Dim = M::dimension;
     constexpr bool has_colliders = !std::is_same_v<std::decay_t<decltype(model.colliders)>, NoColliders>;
     auto& s = model.system;
@@ -225,7 +272,8 @@ class EmbeddedRungeKutta {
     for (;;) {
       double h = std::min(h_, max_step);
       if (last_contact_) h = std::min(h, contact_limit);
-      stages(model, h, true);
+      if (++tried > max_steps_per_output || !(h > 1e-14 * std::max(std::abs(t_b_), contact_limit))) give_up(h);
+      stages<1>(model, h, true);
       const double err = error_norm(s, h);
       const bool finite = std::isfinite(err);  // a non-finite state is accepted: run() reports it
       if (finite && err > 1.0) {
@@ -256,6 +304,7 @@ class EmbeddedRungeKutta {
         buffer<Dim>(a_b).noalias() = s.inverse_mass.asDiagonal() * s.f;
         controller.restart();
         ++stats_.contact_steps;
+        stats_.largest_contact_step = std::max(stats_.largest_contact_step, h);
       } else {
         buffer<Dim>(a_b) = acceleration_stage<Dim>(S - 1);
       }
@@ -276,18 +325,22 @@ class EmbeddedRungeKutta {
     }
   }
 
+  [[noreturn]] void give_up(double h) const {
+    std::ostringstream msg;
+    msg << name << ": no step meets the tolerance (atol " << absolute_tolerance << ", rtol " << relative_tolerance
+        << ") at t = " << t_b_ << " (step " << h << " after " << stats_.accepted << " accepted and "
+        << stats_.rejected << " rejected steps); likely cause: a force that is not smooth in time (the random "
+        << "force changes at every evaluation) or a tolerance below round-off; use a fixed-step --integrator";
+    throw SimulationError(stats_.accepted, t_b_, -1, msg.str());
+  }
+
   /// system.x, system.v = the continuous solution at t_a + theta (t_b - t_a).
   template <int Dim>
   void interpolate(ParticleSystem<Dim>& s, double theta) {
-    const auto w = Tableau::dense_weights(theta);
-    const double h = t_b_ - t_a_;
-    s.x = buffer<Dim>(x_a);
-    s.v = buffer<Dim>(v_a);
-    for (int i = 0; i < S; ++i) {
-      if (w[i] == 0.0) continue;
-      s.x.noalias() += (h * w[i]) * velocity_stage<Dim>(i);
-      s.v.noalias() += (h * w[i]) * acceleration_stage<Dim>(i);
-    }
+    const auto weights = Tableau::dense_weights(theta);
+    std::array<double, S> w{};
+    for (int i = 0; i < S; ++i) w[i] = (t_b_ - t_a_) * weights[i];
+    combine<S, false, Dim>(w, s.x.data(), s.v.data(), nullptr);
   }
 
   /// Hairer's starting step (Solving ODEs I, Sect. II.4): h0 = 0.01 |y|/|y'|, one Euler step

@@ -26,9 +26,10 @@
 /// | backward-euler   | 1     | no         | no         | 1 + Newton steps  | every dt              |
 /// | blanes-moan4     | 4 (1 with damping) | yes | yes   | 6                 | dt < 5.03/omega       |
 /// | blanes-moan6     | 6 (1 with damping) | yes | yes   | 11                | dt < 9.07/omega       |
-/// | dopri5           | 5, adaptive (atol, rtol) | no | no | 6 per accepted step | its controller keeps h stable |
+/// | dopri5           | 5, adaptive (atol, rtol) | no | no | 6 per step tried  | its controller keeps h stable |
+/// | tsit5            | 5, adaptive (atol, rtol) | no | no | 6 per step tried  | its controller keeps h stable |
 ///
-/// Adaptive integrators (dopri5) have `static constexpr bool adaptive = true`, the tolerances
+/// Adaptive integrators (dopri5, tsit5) have `static constexpr bool adaptive = true`, the tolerances
 /// absolute_tolerance and relative_tolerance, and statistics() (accepted and rejected steps);
 /// their step(model, dt) advances by the output interval dt with internal steps of their own
 /// and dense output (embedded_runge_kutta.hpp). is_adaptive_v<I> tells them apart.
@@ -41,6 +42,7 @@
 #include <springs/integrators/leapfrog.hpp>
 #include <springs/integrators/runge_kutta4.hpp>
 #include <springs/integrators/symplectic_euler.hpp>
+#include <springs/integrators/tsitouras.hpp>
 #include <springs/integrators/velocity_verlet.hpp>
 
 #include <stdexcept>
@@ -60,7 +62,8 @@ enum class IntegratorKind {
   backward_euler,
   blanes_moan4,
   blanes_moan6,
-  dopri5
+  dopri5,
+  tsit5
 };
 
 /// Whether integrator I controls its own internal step (has `adaptive = true`).
@@ -76,7 +79,7 @@ inline std::vector<IntegratorKind> integrator_kinds() {
   return {IntegratorKind::leapfrog,    IntegratorKind::euler,       IntegratorKind::symplectic_euler,
           IntegratorKind::verlet,      IntegratorKind::rk4,         IntegratorKind::forest_ruth,
           IntegratorKind::backward_euler, IntegratorKind::blanes_moan4, IntegratorKind::blanes_moan6,
-          IntegratorKind::dopri5};
+          IntegratorKind::dopri5,      IntegratorKind::tsit5};
 }
 
 /// Calls fn(integrator) with a fresh integrator of the chosen kind; fn is instantiated once per
@@ -93,6 +96,7 @@ decltype(auto) with_integrator(IntegratorKind kind, Fn&& fn) {
     case IntegratorKind::blanes_moan4: return fn(BlanesMoan4{});
     case IntegratorKind::blanes_moan6: return fn(BlanesMoan6{});
     case IntegratorKind::dopri5: return fn(DormandPrince5{});
+    case IntegratorKind::tsit5: return fn(Tsitouras5{});
     case IntegratorKind::leapfrog: break;
   }
   return fn(LeapFrog{});
