@@ -8,9 +8,14 @@
 //               relative position x_2 - x_1 from l(T) (cos theta, sin theta), T = 5
 //   lattice     ex3's 8 x 4 object without collisions (ks = 100, kd = 0.5, g = 1), perturbed by
 //               up to 0.05 L, v0 = 5: error = max |x_i(T) - x_ref,i(T)| against Dopri5 at 1e-13, T = 2
-// CPU time is process CPU time (std::clock) per run, repeated until it exceeds 20 ms.
+// CPU time is process CPU time (std::clock) per run, repeated until it exceeds 20 ms; the least
+// of three such means is reported.
 // The drift study runs the undamped lattice (kd = 0, no gravity) to T = 1000 and reports the
 // largest relative energy error |E - E0|/E0 seen and the CPU time per step.
+// The adaptive springs integrators (dopri5, tsit5) and Odeint's controlled runge_kutta_dopri5
+// run at tolerances atol = rtol from 1e-3 to 1e-11 in half decades, the springs ones with their
+// dense output giving the state at T; springs counts force evaluations from the integrators
+// (fixed-step: evaluations per step from each header), Odeint's through the wrapped system.
 // Odeint's symplectic steppers take forces of positions only, so they run on the undamped
 // problems (oscillator, rotating, drift) and not on the damped lattice.
 //
@@ -38,6 +43,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -79,18 +85,23 @@ void write(const Row& r) {
   }
 }
 
-/// CPU seconds of one call of run(), repeating it until 20 ms have passed.
+/// CPU seconds of one call of run(): the mean over calls repeated until 20 ms have passed, the
+/// least of three such means (the machine is shared: the minimum is the least disturbed).
 template <class Fn>
 double cpu_time(Fn&& run) {
-  long calls = 0;
-  const std::clock_t t0 = std::clock();
-  std::clock_t t1 = t0;
-  do {
-    run();
-    ++calls;
-    t1 = std::clock();
-  } while (static_cast<double>(t1 - t0) < 0.02 * CLOCKS_PER_SEC);
-  return static_cast<double>(t1 - t0) / CLOCKS_PER_SEC / static_cast<double>(calls);
+  double best = std::numeric_limits<double>::infinity();
+  for (int repetition = 0; repetition < 3; ++repetition) {
+    long calls = 0;
+    const std::clock_t t0 = std::clock();
+    std::clock_t t1 = t0;
+    do {
+      run();
+      ++calls;
+      t1 = std::clock();
+    } while (static_cast<double>(t1 - t0) < 0.02 * CLOCKS_PER_SEC);
+    best = std::min(best, static_cast<double>(t1 - t0) / CLOCKS_PER_SEC / static_cast<double>(calls));
+  }
+  return best;
 }
 
 double relative_energy_error(double e, double e0) { return std::abs(e - e0) / std::abs(e0); }
@@ -189,12 +200,38 @@ M odeint_symplectic(const M& initial, double end_time, const std::string& method
   return m;
 }
 
-/// Runs a springs integrator for `steps` steps of dt; returns the final model (x at T).
+/// Force evaluations per step of a fixed-step springs integrator (as its header documents;
+/// backward Euler's depend on its Newton iterations and are counted from them).
+long evaluations_per_step(const std::string& name) {
+  if (name == "rk4") return 4;
+  if (name == "forest-ruth") return 3;
+  if (name == "blanes-moan4") return 6;
+  if (name == "blanes-moan6") return 11;
+  if (name == "dopri5-fixed") return 6;
+  return 1;
+}
+
+/// Runs a springs integrator for `steps` steps of dt; returns the final model (x at T) and
+/// counts the force evaluations.
 template <class M, class I>
-M springs_run(const M& initial, I integrator, double dt, long steps) {
+M springs_run(const M& initial, I integrator, double dt, long steps, long& evaluations) {
   M m = initial;
   integrator.start(m, dt);
   for (long k = 0; k < steps; ++k) integrator.step(m, dt);
+  evaluations = steps * evaluations_per_step(I::name) + 1;
+  if constexpr (std::is_same_v<I, BackwardEuler>) evaluations = steps + integrator.newton_iterations + 1;
+  return m;
+}
+
+/// Runs an adaptive springs integrator at tolerance tol (atol = rtol) to T, the end state from
+/// its dense output; counts force evaluations and accepted/rejected steps.
+template <class M, class I>
+M springs_adaptive(const M& initial, I integrator, double end_time, double tol, AdaptiveStatistics& stats) {
+  M m = initial;
+  integrator.absolute_tolerance = integrator.relative_tolerance = tol;
+  integrator.start(m, end_time);
+  integrator.step(m, end_time);
+  stats = integrator.statistics();
   return m;
 }
 
@@ -204,14 +241,26 @@ template <class M>
 void accuracy_study(const Problem<M>& p, const std::vector<long>& step_counts, const std::vector<double>& tolerances) {
   const double T = p.end_time;
   for (const std::string& name : integrator_names()) {
-    for (long steps : step_counts) {
-      const double dt = T / static_cast<double>(steps);
-      with_integrator(parse_integrator(name), [&](auto integrator) {
-        M last;
-        const double cpu = cpu_time([&] { last = springs_run(p.initial, integrator, dt, steps); });
-        write({"accuracy", p.name, name, "springs", dt, 0.0, steps, steps + 1, p.error(last), 0.0, cpu});
-      });
-    }
+    with_integrator(parse_integrator(name), [&](auto integrator) {
+      using I = decltype(integrator);
+      if constexpr (is_adaptive_v<I>) {
+        for (double tol : tolerances) {
+          AdaptiveStatistics st;
+          M last;
+          const double cpu = cpu_time([&] { last = springs_adaptive(p.initial, integrator, T, tol, st); });
+          write({"accuracy", p.name, name, "springs", 0.0, tol, st.accepted, st.force_evaluations, p.error(last), 0.0,
+                 cpu});
+        }
+      } else {
+        for (long steps : step_counts) {
+          const double dt = T / static_cast<double>(steps);
+          long evaluations = 0;
+          M last;
+          const double cpu = cpu_time([&] { last = springs_run(p.initial, integrator, dt, steps, evaluations); });
+          write({"accuracy", p.name, name, "springs", dt, 0.0, steps, evaluations, p.error(last), 0.0, cpu});
+        }
+      }
+    });
   }
   for (long steps : step_counts) {
     const double dt = T / static_cast<double>(steps);
@@ -251,6 +300,8 @@ void drift_study(const LatticeModel& initial, double end_time, const std::vector
     const long every = std::max(1L, std::lround(1.0 / dt));
     for (const std::string& name : integrator_names()) {
       with_integrator(parse_integrator(name), [&](auto integrator) {
+        using I = decltype(integrator);
+        if constexpr (is_adaptive_v<I>) return;  // fixed dt only: the drift study is per dt
         LatticeModel m = initial;
         Matrix<2> v_n = m.system.v;
         double worst = 0.0;
@@ -264,7 +315,8 @@ void drift_study(const LatticeModel& initial, double end_time, const std::vector
           }
         }
         const double cpu = static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
-        write({"drift", "lattice_undamped", name, "springs", dt, 0.0, steps, steps + 1, 0.0, worst, cpu});
+        write({"drift", "lattice_undamped", name, "springs", dt, 0.0, steps, steps * evaluations_per_step(name) + 1,
+               0.0, worst, cpu});
       });
     }
     for (const char* method : {"velocity_verlet", "symplectic_rkn_sb3a_mclachlan"}) {
@@ -345,6 +397,13 @@ Problem<LatticeModel> lattice() {
   return p;
 }
 
+/// first, first/sqrt(10), first/10, ... down to last (tolerances for the adaptive methods).
+std::vector<double> half_decades(double first, double last) {
+  std::vector<double> out;
+  for (int k = 0; first * std::pow(10.0, -0.5 * k) >= last * 0.999; ++k) out.push_back(first * std::pow(10.0, -0.5 * k));
+  return out;
+}
+
 std::vector<long> geometric(long first, long last, bool quick) {
   std::vector<long> out;
   for (long n = first; n <= last; n *= quick ? 8 : 2) out.push_back(n);
@@ -373,7 +432,7 @@ int main(int argc, char** argv) {
            "ns_per_step\n";
   }
   const std::vector<double> tolerances =
-      quick ? std::vector<double>{1e-4, 1e-8} : std::vector<double>{1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11};
+      quick ? std::vector<double>{1e-4, 1e-8} : half_decades(1e-3, 1e-11);
   accuracy_study(oscillator(), geometric(40, quick ? 320 : 81920, quick), tolerances);
   accuracy_study(rotating(), geometric(100, quick ? 800 : 102400, quick), tolerances);
   accuracy_study(lattice(), geometric(50, quick ? 400 : 51200, quick), tolerances);

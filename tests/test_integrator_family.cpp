@@ -21,6 +21,7 @@ using namespace springs;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 using springs::testing::energy_series;
+using springs::testing::error_ratio;
 using springs::testing::global_error;
 using springs::testing::Oscillator;
 using springs::testing::peak_amplitude;
@@ -28,12 +29,6 @@ using springs::testing::peak_amplitude;
 namespace {
 
 constexpr double pi = 3.14159265358979323846;
-
-/// Error ratio e(dt)/e(dt/2), which tends to 2^order.
-template <class I>
-double error_ratio(const Oscillator& osc, double dt) {
-  return global_error<I>(osc, dt) / global_error<I>(osc, 0.5 * dt);
-}
 
 /// Least-squares change of a series over its length, relative to `scale`.
 double fitted_change(const std::vector<double>& y, double scale) {

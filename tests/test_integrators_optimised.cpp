@@ -26,6 +26,7 @@ using namespace springs;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 using springs::testing::energy_series;
+using springs::testing::error_ratio;
 using springs::testing::global_error;
 using springs::testing::Oscillator;
 using springs::testing::peak_amplitude;
@@ -33,11 +34,6 @@ using springs::testing::peak_amplitude;
 namespace {
 
 constexpr double pi = 3.14159265358979323846;
-
-template <class I>
-double error_ratio(const Oscillator& osc, double dt) {
-  return global_error<I>(osc, dt) / global_error<I>(osc, 0.5 * dt);
-}
 
 /// Runs the adaptive integrator on `model` with outputs every `out` to time T; returns the
 /// largest |observed - expected(t)| over all outputs.
@@ -52,6 +48,22 @@ double adaptive_worst_error(M& model, I& integrator, double out, double T, Expec
     return true;
   });
   return worst;
+}
+
+/// Runs the ex3 sliding object (springs, gravity, damping, circle contacts: every part of the
+/// control) with an adaptive integrator at tol 1e-6 for `outputs` output intervals of 0.01,
+/// calling sample(model) at each.
+template <class I, class Sample>
+void slide_adaptive(I& integrator, long outputs, Sample&& sample) {
+  auto model = scenes::make_sliding_object({});
+  integrator.absolute_tolerance = integrator.relative_tolerance = 1e-6;
+  RunSettings rs;
+  rs.dt = 0.01;
+  rs.steps = outputs;
+  run(model, integrator, rs, [&](long, double) {
+    sample(static_cast<const decltype(model)&>(model));
+    return true;
+  });
 }
 
 }  // namespace
@@ -224,18 +236,11 @@ TEMPLATE_TEST_CASE("Adaptive 5(4) pairs meet their tolerance on the rotating spr
 
 TEMPLATE_TEST_CASE("Adaptive 5(4) pairs take the same steps, to the bit, on the same inputs", "[integrator][adaptive]",
                    DormandPrince5, Tsitouras5) {
-  // The sliding object (springs, gravity, damping, circle contacts): every part of the control.
   const auto run_once = [](std::vector<double>& states, AdaptiveStatistics& stats) {
-    auto model = scenes::make_sliding_object({});
     TestType integrator;
-    integrator.absolute_tolerance = integrator.relative_tolerance = 1e-6;
-    RunSettings rs;
-    rs.dt = 0.01;
-    rs.steps = 100;
-    run(model, integrator, rs, [&](long, double) {
+    slide_adaptive(integrator, 100, [&](const scenes::SlidingObjectModel& model) {
       states.insert(states.end(), model.system.x.data(), model.system.x.data() + model.system.x.size());
       states.insert(states.end(), model.system.v.data(), model.system.v.data() + model.system.v.size());
-      return true;
     });
     stats = integrator.statistics();
   };
@@ -252,13 +257,9 @@ TEMPLATE_TEST_CASE("Adaptive 5(4) pairs take the same steps, to the bit, on the 
 
 TEMPLATE_TEST_CASE("Adaptive 5(4) pairs resolve contacts on the output grid and report them", "[integrator][adaptive]",
                    DormandPrince5, Tsitouras5) {
-  auto model = scenes::make_sliding_object({});
   TestType integrator;
-  integrator.absolute_tolerance = integrator.relative_tolerance = 1e-6;
-  RunSettings rs;
-  rs.dt = 0.01;
-  rs.steps = 200;
-  run(model, integrator, rs, [](long, double) { return true; });
+  double sum = 0.0;
+  slide_adaptive(integrator, 200, [&](const scenes::SlidingObjectModel& model) { sum += model.system.x.sum(); });
   const auto& st = integrator.statistics();
   INFO("accepted " << st.accepted << ", contact steps " << st.contact_steps << ", contact rejections "
                    << st.contact_rejected << ", largest step " << st.largest_step);
@@ -266,9 +267,9 @@ TEMPLATE_TEST_CASE("Adaptive 5(4) pairs resolve contacts on the output grid and 
   // most the output interval (steps in which a contact appeared were rejected and retried).
   CHECK(st.contact_steps > 0);
   CHECK(st.accepted >= st.contact_steps);
-  CHECK(st.largest_contact_step <= rs.dt * (1.0 + 1e-12));
+  CHECK(st.largest_contact_step <= 0.01 * (1.0 + 1e-12));
   CHECK(st.force_evaluations > 0);
-  CHECK(std::isfinite(model.system.x.sum()));
+  CHECK(std::isfinite(sum));
 }
 
 TEMPLATE_TEST_CASE("Adaptive 5(4) pairs stop with a clear error on ex1's random force", "[integrator][adaptive]",

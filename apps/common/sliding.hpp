@@ -7,6 +7,7 @@
 #include "frames.hpp"
 #include "parameters.hpp"
 #include "time_step.hpp"
+#include "tolerance.hpp"
 
 #include <springs/analysis/friction.hpp>
 #include <springs/diagnostics.hpp>
@@ -29,6 +30,7 @@ namespace springs::app {
 struct SlideSettings {
   TimeStep dt{0.002};        ///< time step asked for, or auto; the output is sampled at this step [time]
   std::string integrator = "leapfrog";  ///< integrator name (integrator_names())
+  double tol = default_tolerance;       ///< --tol of the adaptive integrators [1]
   bool force = false;        ///< run even when dt/substeps is not below the stability limit
   double t_end = 100.0;      ///< longest simulated time; most runs end earlier [time]
   long sample_every = 10;    ///< CSV row every this many steps of dt
@@ -64,6 +66,7 @@ inline void add_slide_options(Parameters& p, scenes::SlidingObjectDefinition& d,
         Range::non_negative(1));
   p.add_time_step("dt", s.dt, "time step (output sampling step)", "time", Range::positive(1));
   p.add("integrator", s.integrator, "integrator", integrator_names());
+  add_tolerance_option(p, s.tol);
   p.add_flag("force", s.force, "run even when dt/substeps is not below the integrator's stability limit");
   p.add("substeps", s.substeps, "integrator steps per dt; 0 = as few as the stability limit allows", "steps",
         Range::closed(0, 1e5));
@@ -134,6 +137,7 @@ inline TimeStepChoice resolve_slide_time_step(const scenes::SlidingObjectModel& 
 struct SlideOutcome {
   TimeStepChoice step;
   RunResult run;
+  io::Json adaptive;                ///< adaptive integrators' step statistics (tolerance.hpp); null otherwise
   std::string end = "t_end";        ///< left_surface, stopped, t_end or interrupted
   double first_contact_time = -1.0; ///< time of the first reflection; -1 if none [time]
   analysis::FrictionFit friction;
@@ -259,8 +263,12 @@ inline SlideOutcome run_slide(const scenes::SlidingObjectDefinition& d, const Sl
     }
     return state == scenes::SlideState::sliding;
   };
-  out.run = with_integrator(out.step.integrator,
-                            [&](auto integrator) { return run_synchronized(model, integrator, rs, observe); });
+  out.run = with_integrator(out.step.integrator, [&](auto integrator) {
+    set_tolerance(integrator, s.tol);
+    const RunResult r = run_synchronized(model, integrator, rs, observe);
+    out.adaptive = adaptive_json(integrator);
+    return r;
+  });
   if (out.run.status == RunStatus::interrupted) {
     out.end = "interrupted";
   } else if (state != scenes::SlideState::sliding) {
@@ -319,6 +327,7 @@ inline io::Json slide_json(const SlideOutcome& o, const scenes::SlidingObjectDef
   st["substeps"] = o.step.substeps;
   st["dt_used"] = o.step.dt_used;
   j["stability"] = st;
+  if (o.adaptive.kind() != io::Json::Kind::null) j["adaptive"] = o.adaptive;
   j["friction"] = friction_json(o.friction);
   j["mu_from_impulse"] = o.mu_from_impulse;
   j["contacts"] = o.contacts;

@@ -146,3 +146,16 @@ else()
   springs_app_test(NAME frames.unavailable APP ex2_spring ARGS --part a --frames EXPECT_CODE 2
     STDERR_REGEX "this build has no rendering" NO_OUTPUT)
 endif()
+
+# ---- integrators: the adaptive pairs in the apps ----
+# tsit5 on ex3: the slide is resolved (contacts on the output grid of dt = 0.002), the friction
+# estimate stays in the range of the leap-frog runs above, and summary.json reports the steps.
+springs_app_test(NAME ex3.tsit5 APP ex3_micro ARGS --v0 7 --integrator tsit5 --tol 1e-5
+  CHECKS "s['results']['stability']['integrator'] == 'tsit5'" "s['results']['end'] == 'left_surface'"
+         "0.05 < s['results']['friction']['mu'] < 0.4" "s['results']['adaptive']['tolerance'] == 1e-5"
+         "s['results']['adaptive']['accepted_steps'] > 0" "s['results']['adaptive']['contact_steps'] > 0"
+         "s['results']['adaptive']['largest_step'] >= s['results']['adaptive']['smallest_step'] > 0")
+# ex1's random force is not smooth: the adaptive pairs stop with exit 3 and name the cause.
+springs_app_test(NAME ex1.adaptive_refuses_random APP ex1_random ARGS --integrator dopri5 --steps 10
+  EXPECT_CODE 3 STDERR_REGEX "not smooth in time")
+springs_app_test(NAME ex3.bad_tol APP ex3_micro ARGS --tol 0 EXPECT_CODE 2 STDERR_REGEX "tol" NO_OUTPUT)

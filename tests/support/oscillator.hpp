@@ -73,6 +73,12 @@ double global_error(const Oscillator& osc, double dt, double T = 10.0) {
   return std::abs(model.system.x(1, 0) - osc.x(T));
 }
 
+/// Error ratio e(dt)/e(dt/2), which tends to 2^order.
+template <class I>
+double error_ratio(const Oscillator& osc, double dt) {
+  return global_error<I>(osc, dt) / global_error<I>(osc, 0.5 * dt);
+}
+
 /// Runs the oscillator (L = 1000 so that it never reaches |r| = 0, where the axis would flip)
 /// for `steps` steps of dt; returns the largest |x - L| / A, stopping once it passes 1e3.
 template <class I>

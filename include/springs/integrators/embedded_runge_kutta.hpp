@@ -31,6 +31,10 @@ struct AdaptiveStatistics {
   double largest_contact_step = 0.0;  ///< longest accepted step that ended in a contact [time]
 };
 
+/// A Tableau (dormand_prince.hpp, tsitouras.hpp) gives name, fixed_step_name, order,
+/// embedded_order, stages, stability_radius, the Butcher arrays c, a, b (a's last row = b),
+/// e = b - b_hat, and dense_weights(theta).
+///
 /// y = (X, V), y' = g(y) = (V, M^{-1} F(X, V)), stages k_i = g(y + h sum_j a_ij k_j) of the
 /// Tableau (FSAL: c_s = 1, a_sj = b_j, so k_s of a step is k_1 of the next one). The velocity
 /// dependent damping is evaluated at each stage's own V: full order with damping.
@@ -195,6 +199,39 @@ class EmbeddedRungeKutta {
     }
   }
 
+  /// combine() whose last term's acceleration comes from the force just computed:
+  /// A_{Terms-1} = M^{-1} system.f, stored on the way (one pass instead of two).
+  template <int Terms, bool Copy, int Dim>
+  void combine_with_force(const std::array<double, S>& w, ParticleSystem<Dim>& s, double* copy_v) {
+    const double* xa = buffer<Dim>(x_a).data();
+    const double* va = buffer<Dim>(v_a).data();
+    const double* f = s.f.data();
+    const double* inverse_mass = s.inverse_mass.data();
+    double* a_new = acceleration_stage<Dim>(Terms - 1).data();
+    double* out_x = s.x.data();
+    double* out_v = s.v.data();
+    std::array<const double*, Terms> vs{}, as{};
+    for (int j = 0; j < Terms; ++j) {
+      vs[j] = velocity_stage<Dim>(j).data();
+      as[j] = acceleration_stage<Dim>(j).data();
+    }
+    const double w_last = w[Terms - 1];
+    for (Index r = 0; r < s.size(); ++r) {
+      const double im = inverse_mass[r];
+      for (int d = 0; d < Dim; ++d) {
+        const Index k = r * Dim + d;
+        const double a = im * f[k];
+        double sx = xa[k], sv = va[k] + w_last * a;
+        for (int j = 0; j < Terms; ++j) sx += w[j] * vs[j][k];
+        for (int j = 0; j + 1 < Terms; ++j) sv += w[j] * as[j][k];
+        a_new[k] = a;
+        out_x[k] = sx;
+        out_v[k] = sv;
+        if constexpr (Copy) copy_v[k] = sv;
+      }
+    }
+  }
+
   /// Stages I..S from y_a = (x_a, v_a) and the stages before I: system ends at
   /// y_a + h sum a_Sj k_j = y^{n+1}, with the force there (k_S) when adaptive; the fixed step
   /// stops before that force, so that colliders act first.
@@ -206,12 +243,16 @@ class EmbeddedRungeKutta {
       auto& s = model.system;
       std::array<double, S> w{};
       for (int j = 0; j < I; ++j) w[j] = h * Tableau::a[I][j];
-      combine<I, !fixed_last, Dim>(w, s.x.data(), s.v.data(), velocity_stage<Dim>(I).data());
+      if constexpr (I == 1) {
+        combine<1, true, Dim>(w, s.x.data(), s.v.data(), velocity_stage<Dim>(1).data());
+      } else {
+        combine_with_force<I, !fixed_last, Dim>(w, s, velocity_stage<Dim>(I).data());  // stores A_{I-1}
+      }
       if (keep_penultimate && I == S - 2) buffer<Dim>(x_penultimate) = s.x;
       if constexpr (!fixed_last) {
         model.compute_forces();
         ++stats_.force_evaluations;
-        acceleration_stage<Dim>(I).noalias() = s.inverse_mass.asDiagonal() * s.f;
+        if constexpr (I == S - 1) acceleration_stage<Dim>(I).noalias() = s.inverse_mass.asDiagonal() * s.f;
         stages<I + 1>(model, h, keep_penultimate);
       }
     }
