@@ -67,7 +67,8 @@ int main(int argc, char** argv) {
     p.add_time_step("dt", d.dt, "time step", "time", app::Range::positive(10.0));
     p.add("steps", d.steps, "number of time steps", "steps", app::Range::closed(1, 1e9));
     p.add("sample-every", d.sample_every, "write a CSV row every this many steps", "steps", app::Range::closed(1, 1e9));
-    p.add("integrator", d.integrator, "integrator", integrator_names());
+    // The random force is drawn afresh at every evaluation: no error control (dopri5, tsit5) can work.
+    p.add("integrator", d.integrator, "integrator", fixed_step_integrator_names());
     p.add_flag("force", d.force, "run even with --dt above the integrator's stability limit");
     p.add_seed(d.scene.seed);
     p.add_text("out", d.out, "output folder");

@@ -286,3 +286,15 @@ TEMPLATE_TEST_CASE("Adaptive 5(4) pairs stop with a clear error on ex1's random 
   CHECK_THROWS_WITH(run(model, integrator, rs, [](long, double) { return true; }),
                     Catch::Matchers::Contains("not smooth in time") && Catch::Matchers::Contains("fixed-step"));
 }
+
+TEST_CASE("The new integrators are chosen by name; the fixed-step list leaves the adaptive ones out", "[integrator]") {
+  CHECK(parse_integrator("blanes-moan4") == IntegratorKind::blanes_moan4);
+  CHECK(parse_integrator("blanes-moan6") == IntegratorKind::blanes_moan6);
+  CHECK(parse_integrator("dopri5") == IntegratorKind::dopri5);
+  CHECK(parse_integrator("tsit5") == IntegratorKind::tsit5);
+  CHECK(with_integrator(IntegratorKind::blanes_moan6, [](auto i) { return decltype(i)::order; }) == 6);
+  const auto fixed = fixed_step_integrator_names();
+  CHECK(fixed.size() + 2 == integrator_names().size());
+  CHECK(std::find(fixed.begin(), fixed.end(), "tsit5") == fixed.end());
+  CHECK(std::find(fixed.begin(), fixed.end(), "blanes-moan4") != fixed.end());
+}

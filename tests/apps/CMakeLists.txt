@@ -155,7 +155,7 @@ springs_app_test(NAME ex3.tsit5 APP ex3_micro ARGS --v0 7 --integrator tsit5 --t
          "0.05 < s['results']['friction']['mu'] < 0.4" "s['results']['adaptive']['tolerance'] == 1e-5"
          "s['results']['adaptive']['accepted_steps'] > 0" "s['results']['adaptive']['contact_steps'] > 0"
          "s['results']['adaptive']['largest_step'] >= s['results']['adaptive']['smallest_step'] > 0")
-# ex1's random force is not smooth: the adaptive pairs stop with exit 3 and name the cause.
-springs_app_test(NAME ex1.adaptive_refuses_random APP ex1_random ARGS --integrator dopri5 --steps 10
-  EXPECT_CODE 3 STDERR_REGEX "not smooth in time")
+# ex1's random force is not smooth in time: the adaptive pairs are not offered (exit 2, no output).
+springs_app_test(NAME ex1.adaptive_refused APP ex1_random ARGS --integrator dopri5 --steps 10
+  EXPECT_CODE 2 STDERR_REGEX "integrator" NO_OUTPUT)
 springs_app_test(NAME ex3.bad_tol APP ex3_micro ARGS --tol 0 EXPECT_CODE 2 STDERR_REGEX "tol" NO_OUTPUT)

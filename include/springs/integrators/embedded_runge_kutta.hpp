@@ -76,10 +76,11 @@ struct AdaptiveStatistics {
 /// Dense output inside a contact step shows the smooth flow before the jump.
 ///
 /// Non-smooth forces: the error control assumes a smooth right-hand side. A force that changes
-/// at every evaluation (the random force of ex1) makes every error estimate of the size of the
-/// force itself, so the step would shrink without end: after max_steps_per_output attempted
-/// steps in one output interval, or at a step below 1e-14 of the time, the run stops with a
-/// SimulationError (exit 3 in the apps) naming the time and this cause.
+/// at every evaluation (the random force of ex1, which therefore offers only fixed-step
+/// integrators: fixed_step_integrator_names()) makes every error estimate as large as h times
+/// the force, so the step shrinks to about tol/|force| and the noise averages away. After
+/// max_steps_per_output attempted steps in one output interval, or at a step below 1e-14 of
+/// the time, the run stops with a SimulationError naming the time and this cause.
 ///
 /// Scratch: 2 s + 6 buffers of N x Dim values (s = stages), allocated in start().
 template <class Tableau, bool Adaptive>

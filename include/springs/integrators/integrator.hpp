@@ -112,6 +112,18 @@ inline std::vector<std::string> integrator_names() {
   for (IntegratorKind k : integrator_kinds()) names.emplace_back(integrator_name(k));
   return names;
 }
+/// The names of the fixed-step integrators only: for scenes whose force is not smooth in time
+/// (ex1's random force, drawn afresh at every evaluation), where no error control can work.
+inline std::vector<std::string> fixed_step_integrator_names() {
+  std::vector<std::string> names;
+  for (IntegratorKind k : integrator_kinds()) {
+    with_integrator(k, [&](auto integrator) {
+      if constexpr (!is_adaptive_v<decltype(integrator)>) names.emplace_back(decltype(integrator)::name);
+    });
+  }
+  return names;
+}
+
 inline std::string integrator_choices() {
   std::string list;
   for (const auto& n : integrator_names()) list += (list.empty() ? "" : ", ") + n;
