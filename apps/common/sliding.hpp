@@ -6,6 +6,7 @@
 #include "app.hpp"
 #include "frames.hpp"
 #include "parameters.hpp"
+#include "tolerance.hpp"
 
 #include <springs/experiments/slide.hpp>
 #include <springs/experiments/slide_sweep.hpp>
@@ -76,6 +77,7 @@ inline void add_slide_options(Parameters& p, scenes::SlidingObjectDefinition& d,
         Range::non_negative(1));
   p.add_time_step("dt", text.dt, "time step (output sampling step)", "time", Range::positive(1));
   p.add("integrator", text.integrator, "integrator", integrator_names());
+  add_tolerance_option(p, s.tolerance);
   p.add_flag("force", s.step.force, "run even when dt/substeps is not below the integrator's stability limit");
   p.add("substeps", s.step.substeps, "integrator steps per dt; 0 = as few as the stability limit allows", "steps",
         Range::closed(0, 1e5));
@@ -205,6 +207,7 @@ Json slide_json(const experiments::SlideOutcome<Dim>& o, const scenes::SlidingOb
   j["first_contact_time"] = o.first_contact_time;
   j["direction_of_travel"] = to_list<Dim>(o.travel);
   j["stability"] = time_step_json(o.step);
+  if (o.adaptive) j["adaptive"] = adaptive_json(*o.adaptive, o.tolerance);
   j["phases"] = phases_json(o.phases);
   j["friction"] = friction_json(o.friction);
   j["mu_from_impulse"] = o.mu_from_impulse;

@@ -307,3 +307,16 @@ springs_app_test(NAME runaway.ex4_part_b_forced APP ex4_macro
 # Signals: SIGTERM and SIGHUP end a run like Ctrl-C, with exit 128 + signal and a summary saying so.
 add_test(NAME app.signals COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_signals.sh $<TARGET_FILE:ex1_random>
          ${CMAKE_CURRENT_BINARY_DIR}/signals ${Python3_EXECUTABLE})
+
+# ---- integrators: the adaptive pairs in the apps ----
+# tsit5 on ex3: the slide is resolved (contacts on the output grid of dt = 0.002), the friction
+# estimate stays in the range of the leap-frog runs above, and summary.json reports the steps.
+springs_app_test(NAME ex3.tsit5 APP ex3_micro ARGS --v0 7 --integrator tsit5 --tol 1e-5
+  CHECKS "s['results']['stability']['integrator'] == 'tsit5'" "s['results']['end'] == 'left_surface'"
+         "0.05 < s['results']['friction']['mu'] < 0.4" "s['results']['adaptive']['tolerance'] == 1e-5"
+         "s['results']['adaptive']['accepted_steps'] > 0" "s['results']['adaptive']['contact_steps'] > 0"
+         "s['results']['adaptive']['largest_step'] >= s['results']['adaptive']['smallest_step'] > 0")
+# ex1's random force is not smooth in time: the adaptive pairs are not offered (exit 2, no output).
+springs_app_test(NAME ex1.adaptive_refused APP ex1_random ARGS --integrator dopri5 --steps 10
+  EXPECT_CODE 2 STDERR_REGEX "integrator" NO_OUTPUT)
+springs_app_test(NAME ex3.bad_tol APP ex3_micro ARGS --tol 0 EXPECT_CODE 2 STDERR_REGEX "tol" NO_OUTPUT)

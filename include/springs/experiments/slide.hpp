@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,7 @@ namespace springs::experiments {
 struct SlideSettings {
   TimeStepRequest step = default_step();  ///< dt (the output sampling step), substeps, force
   IntegratorKind integrator = IntegratorKind::leapfrog;
+  double tolerance = 1e-6;   ///< atol = rtol of the adaptive integrators (dopri5, tsit5) [1]
   double t_end = 100.0;      ///< longest simulated time; most runs end earlier [time]
   long sample_every = 10;    ///< CSV row every this many steps of dt
   double stop_speed = 0.05;  ///< the object has stopped when |v_cm| falls below this [length/time]
@@ -117,6 +119,8 @@ template <int Dim>
 struct SlideOutcome {
   TimeStepPlan step;
   RunResult run;
+  std::optional<AdaptiveStatistics> adaptive;  ///< an adaptive integrator's steps; empty for fixed-step ones
+  double tolerance = 0.0;           ///< atol = rtol the adaptive integrator kept [1]; 0 without one
   std::string end = "t_end";        ///< left_surface, stopped, t_end or interrupted
   Vector<Dim> travel = Vector<Dim>::Zero();  ///< u, the unit direction of travel (sign of v0 times e)
   double first_contact_time = -1.0; ///< time of the first reflection; -1 if none [time]
@@ -231,8 +235,15 @@ SlideOutcome<Dim> run_slide(const scenes::SlidingObjectDefinition& d, const Slid
     }
     return state == scenes::SlideState::sliding;
   };
-  out.run = with_integrator(plan.integrator,
-                            [&](auto integrator) { return run_synchronized(model, integrator, rs, observe); });
+  out.run = with_integrator(plan.integrator, [&](auto integrator) {
+    set_tolerance(integrator, s.tolerance);
+    const RunResult r = run_synchronized(model, integrator, rs, observe);
+    if constexpr (is_adaptive_v<decltype(integrator)>) {
+      out.adaptive = integrator.statistics();
+      out.tolerance = integrator.relative_tolerance;
+    }
+    return r;
+  });
   if (out.run.status == RunStatus::interrupted) {
     out.end = "interrupted";
   } else if (state != scenes::SlideState::sliding) {
