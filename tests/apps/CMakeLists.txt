@@ -204,7 +204,7 @@ endif()
 # standard errors plus 1e-4; the ideal law NkT/V lies 2.4 % (> 100 errors) below it. Collisions
 # are elastic: E_k changes by round-off only.
 springs_app_test(NAME bonus3.part_a APP bonus3_gas ARGS --scenario ${S}/bonus3_a.toml
-  CHECKS "s['status'] == 'completed'" "s['parameters']['seed'] == '1'"
+  CHECKS "s['status'] == 'completed'" "s['parameters']['seed'] == 1"
          "abs(s['results']['a']['pressure_wall_Pa']['mean'] - s['results']['a']['pressure_finite_box_Pa']) < 4 * s['results']['a']['pressure_wall_Pa']['standard_error'] + 1e-4 * s['results']['a']['pressure_ideal_Pa']"
          "s['results']['a']['ratio_wall_to_ideal'] > 1.02"
          "s['results']['a']['kinetic_energy_max_relative_change'] < 1e-12"
@@ -230,7 +230,7 @@ springs_app_test(NAME bonus3.too_dense APP bonus3_gas ARGS --pressure 1e10 EXPEC
 springs_app_test(NAME bonus3.bad_wall_speed APP bonus3_gas ARGS --wall-speed 0 EXPECT_CODE 2
   STDERR_REGEX "option --wall-speed: value 0 is not allowed" NO_OUTPUT)
 springs_app_test(NAME bonus3.bad_sweep APP bonus3_gas ARGS --sweep-speeds 1,fast EXPECT_CODE 2
-  STDERR_REGEX "option --sweep-speeds: value 'fast' is not allowed" NO_OUTPUT)
+  STDERR_REGEX "option --sweep-speeds: value 'fast' is not a number" NO_OUTPUT)
 if(SPRINGS_HAVE_RENDER)
   # u = 300 m/s closes the box in 3 L_c / (2u) = 0.063 ns; at 0.1 ns per second of video and 30 frames/s
   # the frames are 3.3 ps apart: t = 0, 3.3 ps, ..., 19 of them.

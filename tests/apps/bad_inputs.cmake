@@ -70,6 +70,6 @@ springs_bad_scenario(sweep_list ex3_micro "key 'sweep_v0': value '3' is repeated
 springs_bad_input(extreme_ks ex2_spring "part a: the parameters are too extreme to simulate" --part a --ks 1e308)
 springs_bad_input(extreme_mass ex2_spring "the stability estimate overflows" --part a --mass 1e-300 --dt auto)
 springs_bad_input(extreme_speed ex1_random "the parameters are too extreme to simulate.*E_k = inf" --v-ini 1e200)
-springs_bad_input(extreme_mass ex3_micro "the sliding object: the stability estimate overflows" --mass 1e-300)
-springs_bad_input(extreme_kd ex4_macro "the sliding object: the stability estimate overflows" --part a --kd 1e308)
+springs_bad_input(extreme_mass ex3_micro "the sliding object: the stability estimate underflows: the parameters .* are too extreme to simulate" --mass 1e-300)
+springs_bad_input(extreme_kd ex4_macro "the scene.s stiffest mode is not finite .*too extreme to simulate" --part a --kd 1e308)
 springs_bad_input(extreme_ks ex4_macro "the sliding object: the parameters are too extreme" --part a --ks 1e308 --force)
