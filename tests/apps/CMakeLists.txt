@@ -291,9 +291,10 @@ springs_app_test(NAME write.csv_fails APP ex1_random ARGS --steps 100000 FSIZE 2
 springs_app_test(NAME write.summary_fails APP ex1_random ARGS --steps 2 FSIZE 1500 EXPECT_CODE 1
   STDERR_REGEX "cannot write .*summary.json.tmp-[0-9]+: File too large" NO_SUMMARY WHOLE_ROWS ex1_positions.csv)
 if(SPRINGS_HAVE_RENDER)
-  # A 1280x720 frame is about 20 kB, the 20-step CSV about 3 kB: a 6 kB limit stops the first frame.
+  # A 1280x720 frame is about 20 kB, the 20-step CSV about 3 kB: a 6 kB limit stops the first frame
+  # written (either of the two encoder threads may report its frame first).
   springs_app_test(NAME write.frame_fails APP ex1_random ARGS --steps 20 --frames FSIZE 6000 EXPECT_CODE 1
-    STDERR_REGEX "cannot encode .*frame_000000.png.*File too large" NO_SUMMARY)
+    STDERR_REGEX "cannot encode .*frame_[0-9]+.png.*File too large" NO_SUMMARY)
 endif()
 # Stale outputs: a rerun into a folder clears the earlier run's summary, CSVs and frames first.
 springs_app_test(NAME stale.ex1 APP ex1_random ARGS --steps 10 STALE CHECKS "s['status'] == 'completed'")
