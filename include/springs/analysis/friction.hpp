@@ -80,6 +80,8 @@ inline LinearFit fit_line(const std::vector<double>& x, const std::vector<double
 /// The 97.5 % quantile of Student's t distribution with `dof` degrees of freedom, so that
 /// estimate +- t se is a 95 % confidence interval. Tabulated for dof <= 30; above, the
 /// Cornish-Fisher expansion in 1/dof around z = 1.959964 (error < 1e-4 at dof = 31).
+/// Written here rather than taken from Boost.Math (which the apps and benchmarks have) because
+/// the library's headers depend on Eigen alone; three decimals are what a 95 % interval needs.
 inline double student_t_975(long dof) {
   static const double table[30] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
                                    2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
