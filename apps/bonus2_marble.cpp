@@ -4,6 +4,7 @@
 
 #include "common/app.hpp"
 #include "common/frames.hpp"
+#include "common/tolerance.hpp"
 
 #include <springs/experiments/marble_drop.hpp>
 #include <springs/time_step.hpp>
@@ -27,6 +28,7 @@ struct Options {
   scenes::NetDefinition net;
   app::TimeStep dt{0.0, true};
   std::string integrator = "leapfrog";
+  double tol = 1e-6;  ///< --tol of the adaptive integrators [1]
   bool force = false;
   double t_end = 20.0;
   double sample_interval = 0.005;
@@ -125,6 +127,7 @@ int main(int argc, char** argv) {
     p.add_time_step("dt", o.dt, "time step; auto also keeps the first impact below 1 % of R per step", "time",
                     app::Range::positive(1.0));
     p.add("integrator", o.integrator, "integrator", integrator_names());
+    app::add_tolerance_option(p, o.tol);
     p.add_flag("force", o.force, "run even with --dt above the stability or the no-tunnelling limit");
     p.add("t-end", o.t_end, "simulated time", "time", app::Range::positive(1e5));
     p.add("sample-interval", o.sample_interval, "time between CSV rows", "time", app::Range::positive(1e3));
@@ -188,6 +191,7 @@ int main(int argc, char** argv) {
     experiments::MarbleDropResult r;
     try {
       r = with_integrator(kind, [&](auto integrator) {
+        set_tolerance(integrator, o.tol);
         return experiments::run_marble_drop(scene, integrator, settings, [&](const experiments::MarbleSample& m,
                                                                               const ParticleSystem<3>& sys,
                                                                               const Matrix3&) {

@@ -262,6 +262,11 @@ springs_app_test(NAME bonus2.small_net_static APP bonus2_marble
   ARGS --n 11 --marble-mass 0.3 --marble-radius 0.2 --drop-height 0.5 --drag 0.1 --t-end 8
   CHECKS "s['results']['settled']" "s['results']['static']['converged']" "s['results']['static']['agree']"
          "abs(s['results']['static']['border_reaction_y'] / s['results']['weight_free'] - 1) < 1e-6")
+# An adaptive integrator takes --tol; its momentum ledger closes only to its own accuracy (the
+# stages are not seen by the observer), so only the run and the option are checked here.
+springs_app_test(NAME bonus2.tsit5_tol APP bonus2_marble ARGS --integrator tsit5 --tol 1e-5 --t-end 0.7 --no-static
+  CHECKS "s['status'] == 'completed'" "s['parameters']['tol'] == 1e-5" "s['stability']['integrator'] == 'tsit5'"
+         "not s['results']['ledgers']['exact_quadrature']")
 springs_app_test(NAME bonus2.restitution_out_of_range APP bonus2_marble ARGS --restitution 1.5 EXPECT_CODE 2
   STDERR_REGEX "--restitution: value 1.5 is not allowed" NO_OUTPUT)
 springs_app_test(NAME bonus2.marble_larger_than_net APP bonus2_marble ARGS --marble-radius 2 EXPECT_CODE 2
