@@ -182,7 +182,8 @@ int main(int argc, char** argv) {
     CsvWriter csv((out / "marble.csv").string(),
                   {"t [time]", "y_marble [length]", "vy_marble [length/time]", "y_lowest_net [length]",
                    "touching [particles]", "E_k [energy]", "E_gravity [energy]", "E_spring [energy]",
-                   "W_damping [energy]", "W_contact [energy]", "E_balance [energy]", "Px [mass length/time]",
+                   "W_damping [energy]", "W_contact [energy]", "E_contact_discretisation [energy]",
+                   "E_balance [energy]", "Px [mass length/time]",
                    "Py [mass length/time]", "Pz [mass length/time]", "Jy_gravity [mass length/time]",
                    "Jx_border [mass length/time]", "Jy_border [mass length/time]", "Jz_border [mass length/time]",
                    "Jy_drag [mass length/time]", "momentum_residual [mass length/time]", "Fy_border [force]"});
@@ -197,7 +198,8 @@ int main(int argc, char** argv) {
                                                                               const Matrix3&) {
           if (frames) frames->capture(m.t, sys, scene.net.springs, scene.net.marble);
           csv.row({m.t, m.marble_y, m.marble_vy, m.lowest_net_y, static_cast<double>(m.touching), m.energies.kinetic,
-                   m.energies.potential, m.energies.spring, m.damping_loss, m.contact_loss, m.energy_balance(),
+                   m.energies.potential, m.energies.spring, m.damping_loss, m.contact_loss,
+                   m.contact_discretisation, m.energy_balance(),
                    m.momentum[0], m.momentum[1], m.momentum[2], m.gravity_impulse[1], m.border_impulse[0],
                    m.border_impulse[1], m.border_impulse[2], m.drag_impulse[1], m.momentum_residual, m.border_force[1]});
         });
@@ -250,6 +252,7 @@ int main(int argc, char** argv) {
     ledger["final_energy"] = r.last.energies.total();
     ledger["damping_loss"] = r.last.damping_loss;
     ledger["contact_loss"] = r.last.contact_loss;
+    ledger["contact_discretisation_energy"] = r.last.contact_discretisation;
     res["ledgers"] = ledger;
     Json contact = Json::object();
     contact["impulses"] = r.impulses;
@@ -261,7 +264,8 @@ int main(int argc, char** argv) {
     std::cout << "settle time " << (std::isfinite(r.settle_time) ? std::to_string(r.settle_time) : "not settled")
               << "; final sag " << -r.last.lowest_net_y << ", marble centre at " << r.last.marble_y << "\n"
               << "momentum ledger closes to " << r.max_momentum_residual << " (of " << weight * r.run.time
-              << "); energy ledger to " << r.max_energy_residual << " of " << r.first.energy_balance() << "\n";
+              << "); energy ledger to " << r.max_energy_residual << " of " << r.first.energy_balance()
+              << " (the discrete contact added " << r.last.contact_discretisation << ")\n";
     if (o.static_solve && r.run.status != RunStatus::interrupted) {
       const analysis::StaticEquilibrium st = experiments::static_rest(d);
       Json sj = Json::object();

@@ -185,22 +185,39 @@ TEST_CASE("marble drop: the momentum ledger closes to round-off over a run with 
   }
 }
 
-TEST_CASE("marble drop: undamped and elastic, the energy is kept to the integrator's first-order error") {
-  scenes::NetDefinition d = small_net();
-  d.kd = 0.0;
-  d.drag = 0.0;
-  d.restitution = 1.0;
-  const double dt = experiments::tunnelling_time_step(d);
-  const auto coarse = drop(d, IntegratorKind::leapfrog, 1.0, dt);
-  const auto fine = drop(d, IntegratorKind::leapfrog, 1.0, 0.5 * dt);
-  REQUIRE(coarse.bounces.size() >= 1);
-  const double e0 = std::abs(coarse.first.energy_balance());
-  // The contact (impulse after the drift, mirrored out) is first order in dt: the error halves
-  // with dt (allow 0.75 for the chaotic contact sequence), and at the app's dt stays below 1 %.
-  CHECK(coarse.max_energy_residual < 0.01 * e0);
-  CHECK(fine.max_energy_residual < 0.75 * coarse.max_energy_residual);
-  CHECK(coarse.last.damping_loss == 0.0);
-  CHECK(coarse.last.contact_loss == 0.0);
+TEST_CASE("marble drop: the energy books close to second order in dt, undamped or damped") {
+  // With the discrete contact's own energy on the books (E_contact) and the damping summed by the
+  // trapezoid, what is left is leap-frog's: the trapezoid error of the springs' (non-quadratic)
+  // energy and a bounded dt^2 |F|^2 / 8m, both second order. So halving dt quarters the residual
+  // (0.4 allows for the contact sequence, which changes with dt, and still fails first order's
+  // 0.5), and at the app's dt it stays below 1e-3 of the energy.
+  struct Case {
+    const char* name;
+    double kd, drag, restitution, t_end;
+  };
+  for (const Case& c : {Case{"undamped, elastic", 0.0, 0.0, 1.0, 1.0}, Case{"damped, e = 0.5", 0.3, 0.05, 0.5, 2.0}}) {
+    CAPTURE(c.name);
+    scenes::NetDefinition d = small_net();
+    d.kd = c.kd;
+    d.drag = c.drag;
+    d.restitution = c.restitution;
+    const double dt = experiments::tunnelling_time_step(d);
+    const auto coarse = drop(d, IntegratorKind::leapfrog, c.t_end, dt);
+    const auto fine = drop(d, IntegratorKind::leapfrog, c.t_end, 0.5 * dt);
+    REQUIRE(coarse.bounces.size() >= 1);
+    const double e0 = std::abs(coarse.first.energy_balance());
+    CHECK(coarse.max_energy_residual < 1e-3 * e0);
+    CHECK(fine.max_energy_residual < 0.4 * coarse.max_energy_residual);
+    // The ledger's terms are not vacuous: the contact term is larger than the residual (leaving
+    // it out would fail the first check), and when damped the losses are a large part of E(0).
+    CHECK(std::abs(coarse.last.contact_discretisation) > 2.0 * coarse.max_energy_residual);
+    if (c.kd == 0.0) {
+      CHECK(coarse.last.damping_loss == 0.0);
+      CHECK(coarse.last.contact_loss == 0.0);
+    } else {
+      CHECK(coarse.last.damping_loss + coarse.last.contact_loss > 0.2 * e0);
+    }
+  }
 }
 
 TEST_CASE("marble drop: fixed border particles never move, with every integrator") {

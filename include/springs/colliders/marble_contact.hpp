@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace springs {
 
@@ -90,10 +91,21 @@ struct NetGrid {
 /// would stay constant). Tangential friction would need them.
 ///
 /// Ledgers kept here (the contact is where they happen): the impulse fixed particles gave the
-/// marble (part of the border's reaction), the kinetic energy lost in inelastic contacts, and per
+/// marble (part of the border's reaction), the kinetic energy lost in inelastic contacts, per
 /// step the contact count and the largest approach distance per step relative to R (the check
-/// against tunnelling: a particle must not cross a large part of the sphere in one step).
+/// against tunnelling: a particle must not cross a large part of the sphere in one step), and
+/// the moves of the last apply() (which bodies it displaced and kicked, and the force they felt),
+/// from which the drop's energy ledger computes the energy the discrete contact added.
 struct MarbleContact {
+  /// What apply() did to one body: its displacement, its velocity change, and the force of the
+  /// last evaluation (system.f at the time of the contact).
+  struct Move {
+    Index index = 0;
+    Vector<3> dx = Vector<3>::Zero();  ///< [length]
+    Vector<3> dv = Vector<3>::Zero();  ///< [length/time]
+    Vector<3> f = Vector<3>::Zero();   ///< [force]
+  };
+
   Index marble = 0;          ///< index of the marble in the system
   double radius = 0.1;       ///< marble radius R [length]
   double restitution = 1.0;  ///< e in [0, 1]: 1 elastic
@@ -105,6 +117,14 @@ struct MarbleContact {
   long impulses = 0;               ///< contacts with an impulse, over the run
   long touching = 0;               ///< particles inside the sphere at the last step
   double max_step_fraction = 0.0;  ///< max over impulses of (approach speed) dt / R, over the run
+  std::vector<Move> moves;         ///< the bodies the last apply() moved (net particles, then the marble)
+
+  /// The most particles the lookup box can hold, plus the marble: the capacity moves needs, so
+  /// that apply() never allocates (call once after setting radius, margin and grid).
+  void reserve_moves() {
+    const auto side = static_cast<std::size_t>(std::ceil(2.0 * (radius + margin) / grid.spacing)) + 2;
+    moves.reserve(side * side + 1);
+  }
 
   /// Index box of net cells (inclusive) whose rest position is within R + margin of the marble in
   /// x and z, clipped to the net; empty (lo > hi) when the marble is beside the net.
@@ -126,19 +146,29 @@ struct MarbleContact {
   void apply(ParticleSystem<3>& s, double dt) {
     Index i_lo, i_hi, k_lo, k_hi;
     lookup_box(s, i_lo, i_hi, k_lo, k_hi);
+    moves.clear();
+    const Vector<3> marble_x = s.x.row(marble), marble_v = s.v.row(marble);
     long inside = 0;
     for (Index k = k_lo; k <= k_hi; ++k) {
       for (Index i = i_lo; i <= i_hi; ++i) {
         const Index p = grid.index(i, k);
+        const Vector<3> x_p = s.x.row(p), v_p = s.v.row(p);
         const ContactImpulse<3> c = resolve_marble_contact(s, marble, p, radius, restitution);
         if (!c.touched) continue;
         ++inside;
+        if (s.inverse_mass[p] > 0.0) {
+          moves.push_back(Move{p, Vector<3>(s.x.row(p)) - x_p, Vector<3>(s.v.row(p)) - v_p, s.f.row(p)});
+        }
         if (!c.approached) continue;
         ++impulses;
         energy_lost += c.energy_lost;
         max_step_fraction = std::max(max_step_fraction, c.approach_speed * dt / radius);
         if (s.inverse_mass[p] == 0.0) fixed_impulse -= c.impulse * c.normal;
       }
+    }
+    if (inside > 0) {
+      moves.push_back(Move{marble, Vector<3>(s.x.row(marble)) - marble_x, Vector<3>(s.v.row(marble)) - marble_v,
+                           s.f.row(marble)});
     }
     touching = inside;
   }

@@ -61,6 +61,7 @@ struct MarbleSample {
   Energies energies;          ///< kinetic, gravity (potential), spring [energy]
   double damping_loss = 0.0;  ///< energy dissipated by the spring damping and the drag so far [energy]
   double contact_loss = 0.0;  ///< kinetic energy lost in inelastic contacts so far [energy]
+  double contact_discretisation = 0.0;  ///< energy the discrete contact added so far (detail::contact_discretisation_energy) [energy]
   Vector3 momentum = Vector3::Zero();         ///< P of the free particles [mass length/time]
   Vector3 gravity_impulse = Vector3::Zero();  ///< J_gravity since t = 0 [mass length/time]
   Vector3 border_impulse = Vector3::Zero();   ///< J_border: springs and contacts at fixed particles [mass length/time]
@@ -68,8 +69,9 @@ struct MarbleSample {
   Vector3 border_force = Vector3::Zero();     ///< the border's force on the free particles now [force]
   double momentum_residual = 0.0;  ///< |P - P(0) - J_gravity - J_border - J_drag| [mass length/time]
 
-  /// E_k + E_gravity + E_spring + dissipated + lost: the initial energy, if the books close.
-  double energy_balance() const { return energies.total() + damping_loss + contact_loss; }
+  /// E_k + E_gravity + E_spring + dissipated + lost - added by the discrete contact: the initial
+  /// energy, if the books close.
+  double energy_balance() const { return energies.total() + damping_loss + contact_loss - contact_discretisation; }
 };
 
 /// One bounce: from the first contact of the falling marble after a flight to its last contact
@@ -102,31 +104,28 @@ struct MarbleDropResult {
 
 namespace detail {
 
-/// Work done against the spring damping and the drag over one step [energy]: the damping force
-/// the integrator used, from the positions and velocities (x0, v0) of the last force evaluation,
-/// times the displacement of the step, x1 - x0 (collider moves included):
-///   W = sum_springs kd (r0^ . rdot0) (r0^ . (r1 - r0)) + c sum_free v0 . (x1 - x0),
-/// r = x_a - x_b. For leap-frog this is the energy the kick removes exactly (F^n acts over
-/// X^{n+1} - X^n = dt V^{n+1/2}), so the ledger closes to the conservative part's error.
-inline double dissipated_work(const Matrix3& x0, const Matrix3& v0, const Matrix3& x1, const ParticleSystem<3>& s,
-                              const SpringList& springs, double drag) {
-  double w = 0.0;
+/// The damping and drag forces of one force evaluation, per particle [force]: with r = x_a - x_b,
+/// the damping part of Eq. (5), -kd (r^ . rdot) r^ on a and the opposite on b, and -c v on every
+/// free particle, from the positions x and the velocities v the evaluation used.
+inline void dissipative_forces(const Matrix3& x, const Matrix3& v, const ParticleSystem<3>& s,
+                               const SpringList& springs, double drag, Matrix3& out) {
+  out.setZero();
   for (Index a = 0; a < springs.particle_count(); ++a) {
     for (Index k = springs.offsets[a]; k < springs.offsets[a + 1]; ++k) {
       const double kd = springs.kd[static_cast<std::size_t>(k)];
       if (kd == 0.0) continue;
       const Index b = springs.other[static_cast<std::size_t>(k)];
-      const Vector3 r0 = x0.row(a) - x0.row(b);
-      const Vector3 moved = Vector3(x1.row(a) - x1.row(b)) - r0;
-      w += kd * r0.dot(v0.row(a) - v0.row(b)) * r0.dot(moved) / r0.squaredNorm();
+      const Vector3 r = x.row(a) - x.row(b);
+      const Vector3 f = (-kd * r.dot(v.row(a) - v.row(b)) / r.squaredNorm()) * r;
+      out.row(a) += f;
+      out.row(b) -= f;
     }
   }
   if (drag > 0.0) {
     for (Index p = 0; p < s.size(); ++p) {
-      if (!s.is_fixed(p)) w += drag * v0.row(p).dot(x1.row(p) - x0.row(p));
+      if (!s.is_fixed(p)) out.row(p) -= drag * v.row(p);
     }
   }
-  return w;
 }
 
 /// The velocity of one particle at the instant of x (leap-frog keeps v half a step back).
@@ -137,6 +136,29 @@ Vector3 synchronized_velocity_of(const ParticleSystem<3>& s, Index i, double dt)
   } else {
     return s.v.row(i);
   }
+}
+
+/// The energy one apply() of the contact added to the ledger's books, beyond the kinetic energy
+/// its inelastic impulses removed (which the contact counts itself) [energy]. From the leap-frog
+/// step with the contact after the drift (X* = X^n + dt V*, then X^{n+1} = X* + dx and
+/// V^{n+1/2} = V* + dv for each moved body), the synchronised energy changes by
+///   dE = [work of the trapezoid (F^n + F^{n+1})/2 over X^{n+1} - X^n, the damping's ledger]
+///        - sum (F^n + F^{n+1})/2 . dx + sum m (V^{n+1} - V^{n+1/2}) . dv - (contact losses),
+/// up to the conservative trapezoid error and a telescoping dt^2 |F|^2 / 8m term. The middle two
+/// sums are what this returns: the position correction moving bodies against their forces, and
+/// the impulse meeting the half-step velocity offset. Both are of order F u dt per contact (u the
+/// approach speed), so they vanish as dt -> 0; for a resting marble (contacts every step) they
+/// add energy at a rate first order in dt. Exact for leap-frog; for integrators without the
+/// offset (v at the instant of x) the second sum is zero and the first their trapezoid.
+template <class I>
+double contact_discretisation_energy(const ParticleSystem<3>& s, const std::vector<MarbleContact::Move>& moves,
+                                     double dt) {
+  double e = 0.0;
+  for (const MarbleContact::Move& m : moves) {
+    const Vector3 offset = synchronized_velocity_of<I>(s, m.index, dt) - Vector3(s.v.row(m.index));
+    e += -0.5 * (m.f + Vector3(s.f.row(m.index))).dot(m.dx) + s.mass[m.index] * offset.dot(m.dv);
+  }
+  return e;
 }
 
 }  // namespace detail
@@ -195,9 +217,13 @@ inline MarbleDropScene make_marble_drop(const scenes::NetDefinition& d, const Ma
 /// not the stored v); rk4, forest-ruth and backward-euler weigh forces at stages the
 /// observer does not see, and the trapezoid of B then closes them to the method's accuracy.
 ///
-/// Energy ledger: E_k + E_gravity + E_spring + W_damping + W_contacts = E(0), with W_damping the
-/// work of the damping and drag forces the integrator used over each step (dissipated_work) and
-/// W_contacts the contacts' exact losses; it closes to the integrator's and the contact's error.
+/// Energy ledger: E_k + E_gravity + E_spring + W_damping + W_contacts - E_contact = E(0), with
+/// W_damping the work of the damping and drag forces the integrator used, by the trapezoid of
+/// the forces of consecutive evaluations over each step's displacement (dissipative_forces),
+/// W_contacts the contacts' exact kinetic losses, and E_contact the energy the discrete contact
+/// added (contact_discretisation_energy). For leap-frog this is the step's own energy identity:
+/// the books close to the conservative trapezoid's error and a bounded dt^2 |F|^2 / 8m, second
+/// order in dt; for the other integrators to their accuracy.
 ///
 /// Guards (SimulationError, output so far kept): a non-finite state; a contact that closed more
 /// than max_step_fraction x R in one step (tunnelling risk: use a smaller dt); a net particle
@@ -231,6 +257,7 @@ MarbleDropResult run_marble_drop(MarbleDropScene& sc, I& integrator, const Marbl
     return b;
   };
   const bool damped = std::any_of(springs.kd.begin(), springs.kd.end(), [](double k) { return k > 0.0; });
+  contact.reserve_moves();
 
   const long steps = static_cast<long>(std::llround(settings.t_end / dt));
   const long every = std::max<long>(1, static_cast<long>(std::llround(settings.sample_interval / dt)));
@@ -248,8 +275,10 @@ MarbleDropResult run_marble_drop(MarbleDropScene& sc, I& integrator, const Marbl
     }
     return f;
   };
-  double damping_loss = 0.0;
-  Matrix3 x_prev = s.x, v_prev = s.v;  // state of the last force evaluation
+  double damping_loss = 0.0, contact_discretisation = 0.0;
+  // The damping and drag forces of the last evaluation and of this one, and the positions of the
+  // last (trapezoid rule of the damping work); sized here, so the steps do not allocate.
+  Matrix3 x_prev = s.x, f_dissipative_prev = Matrix3::Zero(s.size(), 3), f_dissipative = f_dissipative_prev;
   Vector3 p0 = Vector3::Zero();
   double balance0 = 0.0;
   std::vector<double> sample_t, sample_y;
@@ -274,6 +303,7 @@ MarbleDropResult run_marble_drop(MarbleDropScene& sc, I& integrator, const Marbl
     m.energies = model.energies(v_n);
     m.damping_loss = damping_loss;
     m.contact_loss = contact.energy_lost;
+    m.contact_discretisation = contact_discretisation;
     for (Index p = 0; p < s.size(); ++p) {
       if (!s.is_fixed(p)) m.momentum += s.mass[p] * v_n.row(p);
     }
@@ -345,10 +375,13 @@ MarbleDropResult run_marble_drop(MarbleDropScene& sc, I& integrator, const Marbl
     if (step > 0) drag_impulse += trapezoid ? Vector3(0.5 * dt * (d_prev + df)) : Vector3(dt * d_prev);
     d_prev = df;
     if (damped || drag > 0.0) {
-      if (step > 0) damping_loss += detail::dissipated_work(x_prev, v_prev, s.x, s, springs, drag);
+      detail::dissipative_forces(s.x, step == 0 ? v_n : s.v, s, springs, drag, f_dissipative);
+      // Dissipated = -(work of the damping and drag): -(F_d^n + F_d^{n+1})/2 . (X^{n+1} - X^n).
+      if (step > 0) damping_loss -= 0.5 * ((f_dissipative_prev + f_dissipative).cwiseProduct(s.x - x_prev)).sum();
       x_prev = s.x;
-      v_prev = step == 0 ? v_n : s.v;
+      f_dissipative_prev.swap(f_dissipative);
     }
+    if (step > 0) contact_discretisation += detail::contact_discretisation_energy<I>(s, contact.moves, dt);
     if (contact.max_step_fraction > settings.max_step_fraction) {
       std::ostringstream msg;
       msg << "at step " << step << " (t = " << t << ") a contact closed " << contact.max_step_fraction
