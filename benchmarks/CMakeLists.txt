@@ -32,7 +32,7 @@ if(SPRINGS_BUILD_TESTS)
   add_test(NAME benchmark.marble_net_smoke
     COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:marble_net> "-DARGS=--n|21|--t-end|0.02|--repeats|1"
       -DCSV=${CMAKE_CURRENT_BINARY_DIR}/marble_net_smoke.csv
-      "-DHEADER=n,particles,springs,steps,dt,repeat,wall_s,us_per_step"
+      "-DHEADER=n,particles,springs,steps,dt,repeat,wall_s,cpu_s,us_per_step"
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_benchmark_smoke.cmake)
 endif()
 
