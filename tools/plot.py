@@ -3,8 +3,9 @@
 
 Usage: tools/plot.py OUT_DIR [--to FIG_DIR] [--format png|pdf]
 
-OUT_DIR is a folder written by ex1_random, ex2_spring, ex3_micro, ex4_macro or bonus1_slide3d; the app is taken
-from summary.json's "app" key and the parts drawn are the ones its "results" hold. Columns are
+OUT_DIR is a folder written by ex1_random, ex2_spring, ex3_micro, ex4_macro, bonus1_slide3d,
+bonus2_marble or bonus3_gas; the app is taken from summary.json's "app" key and the parts drawn
+are the ones its "results" hold. Columns are
 found by the names in the CSV headers ("t [time],E_k [energy],..."), never by position, and every
 axis carries the unit given there. Figures go to FIG_DIR (default OUT_DIR/plots).
 
@@ -514,6 +515,79 @@ def draw_ex4(figs, summary):
                    "Exercise 4 %s), macroscopic, %s" % (k, what[k]))
 
 
+def draw_bonus2(figs, summary):
+    """Bonus exercise 2: the marble's height and the net's lowest point with the bounces and the
+    static equilibrium; the energy ledger; the momentum ledger."""
+    results = summary.get("results", {})
+    table = need(figs.out_dir, ["marble.csv"])["marble.csv"]
+    t = table["t"]
+    radius = summary.get("settings", {}).get("marble_radius", float("nan"))
+
+    fig, ax = plt.subplots()
+    ax.plot(t, table["y_marble"] - radius, color="tab:orange", label="marble's lowest point $y - R$")
+    ax.plot(t, table["y_lowest_net"], color="tab:blue", label="lowest net particle")
+    for k, b in enumerate(results.get("bounces", [])):
+        ax.axvline(b["impact_time"], color="gray", linewidth=0.6, linestyle=":",
+                   label="impacts (apparent restitution %s)" % ", ".join(
+                       fmt(x["apparent_restitution"], 2) for x in results["bounces"]) if k == 0 else None)
+    st = results.get("static")
+    if st:
+        ax.axhline(st["marble_y"] - radius, color="black", linestyle="--", linewidth=1,
+                   label="static equilibrium: marble %s, net %s" % (fmt(st["marble_y"] - radius, 3),
+                                                                    fmt(st["lowest_net_y"], 3)))
+        ax.axhline(st["lowest_net_y"], color="black", linestyle="--", linewidth=1)
+    if results.get("settle_time") is not None:
+        ax.axvline(results["settle_time"], color="tab:green", linewidth=1,
+                   label="settled at t = %s" % fmt(results["settle_time"], 3))
+    ax.set_xlabel(axis_label(table, "t"))
+    ax.set_ylabel(axis_label(table, "y_marble", "height"))
+    start_at_zero(ax, t)
+    ax.set_title("Bonus 2: marble in the net, largest sag %s" % fmt(results.get("largest_sag", float("nan")), 3))
+    ax.legend(loc="upper right", fontsize=7)
+    figs.save(fig, "bonus2_height")
+
+    fig, (ax, res) = plt.subplots(2, 1, sharex=True, gridspec_kw={"height_ratios": [3, 1]})
+    books = [("E_k", "kinetic", "tab:blue"), ("E_gravity", "gravity", "tab:green"),
+             ("E_spring", "springs", "tab:orange"), ("W_damping", "dissipated by damping and drag", "tab:red"),
+             ("W_contact", "lost in inelastic contacts", "tab:purple"),
+             ("E_contact_discretisation", "added by the discrete contact", "tab:gray"),
+             ("E_balance", "balance (sum - added)", "black")]
+    for name, text, colour in books:
+        ax.plot(t, table[name], color=colour, label=text)
+    ax.set_ylabel(axis_label(table, "E_k", "energy"))
+    ax.set_title("Bonus 2: energy ledger")
+    lo, hi = ax.get_ylim()
+    ax.set_ylim(lo, hi + 0.45 * (hi - lo))  # headroom for the legend
+    ax.legend(loc="upper center", ncol=3, fontsize=7)
+    ledgers = results.get("ledgers", {})
+    res.plot(t, table["E_balance"] - table["E_balance"][0], color="black")
+    res.set_ylabel("balance $- E(0)$ [%s]" % nice_unit(table.unit("E_balance")), fontsize=8)
+    res.set_xlabel(axis_label(table, "t"))
+    res.set_title("largest |balance - E(0)| %s of %s" % (fmt(ledgers.get("max_energy_residual", float("nan")), 2),
+                                                         fmt(ledgers.get("initial_energy", float("nan")))), fontsize=8)
+    start_at_zero(res, t)
+    figs.save(fig, "bonus2_energy")
+
+    fig, (ax, res) = plt.subplots(2, 1, sharex=True, gridspec_kw={"height_ratios": [3, 1]})
+    p0 = table["Py"][0]
+    ax.plot(t, table["Py"] - p0, color="black", label="$P_y - P_y(0)$, marble and free net")
+    ax.plot(t, table["Jy_gravity"], color="tab:green", label="$J_{y,\\mathrm{gravity}}$")
+    ax.plot(t, table["Jy_border"], color="tab:blue", label="$J_{y,\\mathrm{border}}$ (reaction of the fixed border)")
+    ax.plot(t, table["Jy_drag"], color="tab:red", label="$J_{y,\\mathrm{drag}}$")
+    ax.set_ylabel(axis_label(table, "Py", "momentum, impulse"))
+    ax.set_title("Bonus 2: momentum ledger")
+    ax.legend(loc="best", fontsize=7)
+    nonzero = table["momentum_residual"] > 0.0  # t = 0 is exactly 0: no point on a log axis
+    res.semilogy(t[nonzero], table["momentum_residual"][nonzero], color="black")
+    res.set_ylabel("residual", fontsize=8)
+    res.set_title("$|P - P(0) - J_\\mathrm{gravity} - J_\\mathrm{border} - J_\\mathrm{drag}|$ [%s], largest %s"
+                  % (nice_unit(table.unit("momentum_residual")),
+                     fmt(results.get("ledgers", {}).get("max_momentum_residual", float("nan")), 2)), fontsize=8)
+    res.set_xlabel(axis_label(table, "t"))
+    start_at_zero(res, t)
+    figs.save(fig, "bonus2_momentum")
+
+
 def draw_bonus3(figs, summary):
     """Bonus exercise 3: E_k(t) and the pressure against theory (a); T against the box side (b)."""
     results = summary.get("results", {})
@@ -611,7 +685,7 @@ def draw_bonus1(figs, summary):
 
 
 DRAWERS = {"ex1_random": draw_ex1, "ex2_spring": draw_ex2, "ex3_micro": draw_ex3, "ex4_macro": draw_ex4,
-           "bonus1_slide3d": draw_bonus1, "bonus3_gas": draw_bonus3}
+           "bonus1_slide3d": draw_bonus1, "bonus2_marble": draw_bonus2, "bonus3_gas": draw_bonus3}
 
 
 def main(argv=None):

@@ -15,3 +15,11 @@ rm -rf \"$2\"; \"$1\" --out \"$2/run\" >/dev/null; \"$1\" --sweep --surfaces 3 -
 test -s \"$2/run/plots/bonus1_vx_cm.png\"; test -s \"$2/sweep/plots/bonus1_mu_sweep.png\""
                  ${springs_plot_py} $<TARGET_FILE:bonus1_slide3d> ${CMAKE_CURRENT_BINARY_DIR}/plot_bonus1)
 set_tests_properties(tools.plot_bonus1 PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# ---- bonus2_marble: a short drop on a small net through plot.py ----
+add_test(NAME tools.plot_bonus2
+         COMMAND sh -c "/usr/bin/python3 -c 'import matplotlib, numpy' 2>/dev/null || exit 77; set -e; \
+rm -rf \"$2\"; \"$1\" --n 11 --marble-mass 0.3 --marble-radius 0.2 --drop-height 0.5 --t-end 1.5 --out \"$2\" >/dev/null; \
+/usr/bin/python3 \"$0\" \"$2\"; for f in height energy momentum; do test -s \"$2/plots/bonus2_$f.png\"; done"
+                 ${springs_plot_py} $<TARGET_FILE:bonus2_marble> ${CMAKE_CURRENT_BINARY_DIR}/plot_bonus2)
+set_tests_properties(tools.plot_bonus2 PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
