@@ -23,3 +23,11 @@ rm -rf \"$2\"; \"$1\" --n 11 --marble-mass 0.3 --marble-radius 0.2 --drop-height
 /usr/bin/python3 \"$0\" \"$2\"; for f in height energy momentum; do test -s \"$2/plots/bonus2_$f.png\"; done"
                  ${springs_plot_py} $<TARGET_FILE:bonus2_marble> ${CMAKE_CURRENT_BINARY_DIR}/plot_bonus2)
 set_tests_properties(tools.plot_bonus2 PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# ---- bonus3_gas: both parts and a two-speed sweep through plot.py ----
+add_test(NAME tools.plot_bonus3
+         COMMAND sh -c "/usr/bin/python3 -c 'import matplotlib, numpy' 2>/dev/null || exit 77; set -e; \
+rm -rf \"$2\"; \"$1\" --target-error 0.05 --sweep-speeds 10,100 --out \"$2\" >/dev/null; /usr/bin/python3 \"$0\" \"$2\"; \
+for f in a_kinetic_energy a_pressure b_temperature b_sweep; do test -s \"$2/plots/bonus3_$f.png\"; done"
+                 ${springs_plot_py} $<TARGET_FILE:bonus3_gas> ${CMAKE_CURRENT_BINARY_DIR}/plot_bonus3)
+set_tests_properties(tools.plot_bonus3 PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
