@@ -5,6 +5,7 @@
 
 #include "common/app.hpp"
 #include "common/frames.hpp"
+#include "common/tolerance.hpp"
 
 #include <springs/analysis/oscillation.hpp>
 #include <springs/analysis/rotating_spring.hpp>
@@ -34,6 +35,7 @@ struct Ex2Definition {
   scenes::TwoBodyDefinition body;
   std::string part = "all";                 ///< a, b, c, d or all
   std::string integrator = "leapfrog";      ///< for the time series of every part
+  double tol = 1e-6;                        ///< --tol of the adaptive integrators (dopri5, tsit5) [1]
   app::TimeStep dt{1e-3};                   ///< time step of the time series [time], or auto
   bool force = false;                       ///< run the time series even above the stability limit
   double t_end = 10.0;                      ///< length of each part's time series [time]
@@ -69,13 +71,14 @@ std::unique_ptr<app::FrameRecorder> part_frames(const Ex2Definition& d, const st
   return std::make_unique<app::FrameRecorder>(d.frames, out / ("frames_" + part), plan);
 }
 
-/// Runs the two-body system with `kind` and calls sample(t, model, v_n) every `every` steps.
+/// Runs the two-body system with `kind` (at --tol `tol` if adaptive) and calls sample(t, model, v_n) every `every` steps.
 /// run() checks the energy (EnergyGuard): the system is closed, so runaway growth means the
 /// integrator is unstable at this dt, and the run stops with SimulationError.
 template <class Sample>
-RunResult simulate(const scenes::TwoBodyDefinition& body, IntegratorKind kind, double dt, double t_end, long every,
+RunResult simulate(const scenes::TwoBodyDefinition& body, IntegratorKind kind, double tol, double dt, double t_end, long every,
                    Sample&& sample, app::FrameRecorder* frames = nullptr) {
   return with_integrator(kind, [&](auto integrator) {
+    set_tolerance(integrator, tol);
     auto model = scenes::make_two_body(body);
     const auto est = estimate_stability(model.system, model.forces.get<SpringForce>().springs);
     RunSettings rs;
@@ -114,7 +117,7 @@ Json part_a(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
   const double x_cm0 = 0.5 * d.body.separation;
   auto frames = part_frames(d, out, "a");
   const auto wall = std::chrono::steady_clock::now();
-  simulate(d.body, kind, d.dt.value, d.t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2&) {
+  simulate(d.body, kind, d.tol, d.dt.value, d.t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2&) {
     t.push_back(time);
     len.push_back(spring_length(m));
     x_cm_drift = std::max(x_cm_drift, std::abs(m.system.centre_of_mass()[0] - x_cm0));
@@ -147,11 +150,11 @@ Json part_a(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
 
 // ---- part b: energies and the largest dt under the tolerance ----------------------------------
 /// Largest relative energy variation per oscillation at dt, or +inf if the run blew up.
-double energy_variation(const scenes::TwoBodyDefinition& body, IntegratorKind kind, double dt, long periods) {
+double energy_variation(const scenes::TwoBodyDefinition& body, IntegratorKind kind, double tol, double dt, long periods) {
   const double period = scenes::two_body_period(body);
   std::vector<double> t, e;
   try {
-    simulate(body, kind, dt, periods * period, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2& v) {
+    simulate(body, kind, tol, dt, periods * period, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2& v) {
       t.push_back(time);
       e.push_back(m.energies(v).total());
     });
@@ -174,7 +177,7 @@ Json dt_sweep(const Ex2Definition& d, IntegratorKind kind, const std::filesystem
   const double lo = 1e-5, hi = 2.2 / omega;
   for (int i = 0; i < points; ++i) {
     const double dt = lo * std::pow(hi / lo, static_cast<double>(i) / (points - 1));
-    const double var = energy_variation(d.body, kind, dt, d.sweep_periods);
+    const double var = energy_variation(d.body, kind, d.tol, dt, d.sweep_periods);
     csv.row({dt, omega * dt, var});
     if (var < d.tolerance) {
       last_pass = dt;
@@ -189,7 +192,7 @@ Json dt_sweep(const Ex2Definition& d, IntegratorKind kind, const std::filesystem
     double a = last_pass, b = first_fail;
     for (int it = 0; it < 30 && (b - a) > 1e-4 * a; ++it) {
       const double mid = std::sqrt(a * b);
-      (energy_variation(d.body, kind, mid, d.sweep_periods) < d.tolerance ? a : b) = mid;
+      (energy_variation(d.body, kind, d.tol, mid, d.sweep_periods) < d.tolerance ? a : b) = mid;
     }
     j["largest_dt"] = a;
     j["omega_dt"] = omega * a;
@@ -210,7 +213,7 @@ Json part_b(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
   long n = 0;
   auto frames = part_frames(d, out, "b");
   const auto wall = std::chrono::steady_clock::now();
-  simulate(d.body, kind, d.dt.value, d.t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2& v) {
+  simulate(d.body, kind, d.tol, d.dt.value, d.t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2& v) {
     const Energies en = m.energies(v);
     t.push_back(time);
     e.push_back(en.total());
@@ -261,7 +264,7 @@ Json part_c(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
     CsvWriter csv((out / "c_damped.csv").string(), c);
     auto frames = part_frames(d, out, "c");
     const auto wall = std::chrono::steady_clock::now();
-    simulate(body, kind, d.dt.value, t_end, d.sample_every, [&](double time, const scenes::TwoBodyModel& m, const Matrix2& v) {
+    simulate(body, kind, d.tol, d.dt.value, t_end, d.sample_every, [&](double time, const scenes::TwoBodyModel& m, const Matrix2& v) {
       const Energies en = m.energies(v);
       csv.row({time, en.kinetic, en.potential, en.spring, en.total(), spring_length(m)});
     }, frames.get());
@@ -275,7 +278,7 @@ Json part_c(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
   std::ostringstream per_dt;
   for (double dt : decay_time_steps(d)) {
     std::vector<double> t, r;
-    simulate(body, kind, dt, t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2&) {
+    simulate(body, kind, d.tol, dt, t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2&) {
       t.push_back(time);
       r.push_back(spring_length(m));
     });
@@ -326,7 +329,7 @@ Json part_d(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
   long n = 0;
   auto frames = part_frames(d, out, "d");
   const auto wall = std::chrono::steady_clock::now();
-  simulate(body, kind, d.dt.value, d.t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2& v) {
+  simulate(body, kind, d.tol, d.dt.value, d.t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2& v) {
     const Vector2 r = m.system.x.row(1) - m.system.x.row(0);
     const Vector2 rdot = v.row(1) - v.row(0);
     const double omega = (r[0] * rdot[1] - r[1] * rdot[0]) / r.squaredNorm();  // (r x rdot)/|r|^2
@@ -431,6 +434,7 @@ int main(int argc, char** argv) {
     p.add("t-end", d.t_end, "simulated time of each part", "time", app::Range::positive(1e6));
     p.add("sample-every", d.sample_every, "write a CSV row every this many steps", "steps", app::Range::closed(1, 1e9));
     p.add("integrator", d.integrator, "integrator for the time series", integrator_names());
+    app::add_tolerance_option(p, d.tol);
     p.add("tolerance", d.tolerance, "part b: allowed relative energy variation per oscillation", "1",
           app::Range::positive(1.0));
     p.add("sweep-periods", d.sweep_periods, "part b: oscillations simulated per dt of the sweep", "periods",

@@ -68,6 +68,10 @@ springs_app_test(NAME ex2.part_b APP ex2_spring ARGS --part b --t-end 3 --sweep-
   CHECKS "s['results']['b']['energy_variation_per_oscillation'] < 1e-4"
          "0.035 < s['results']['b']['largest_dt_under_tolerance']['leapfrog']['largest_dt'] < 0.055"
          "1e-4 < s['results']['b']['largest_dt_under_tolerance']['euler']['largest_dt'] < 2e-3")
+# --tol reaches the adaptive integrator: at 1e-10 dopri5 keeps the energy to ~1e-9 per
+# oscillation (the default 1e-6 gives 7e-6, so this fails if --tol is ignored).
+springs_app_test(NAME ex2.dopri5_tol APP ex2_spring ARGS --part b --t-end 3 --sweep-periods 5 --integrator dopri5 --tol 1e-10
+  CHECKS "s['parameters']['tol'] == 1e-10" "s['results']['b']['energy_variation_per_oscillation'] < 1e-8")
 springs_app_test(NAME ex2.part_c APP ex2_spring ARGS --scenario ${S}/ex2c_damped.toml --decay-dts 0.001,0.01
   CHECKS "abs(s['results']['c']['by_dt'][0]['relative_error']) < 2e-3"
          "abs(s['results']['c']['by_dt'][1]['relative_error']) < 2e-2"
