@@ -236,9 +236,17 @@ Json part_b(const Ex2Definition& d, IntegratorKind kind, const std::filesystem::
   std::ostringstream a;
   const auto& lf = sweep["leapfrog"]["largest_dt"];
   const auto& eu = sweep["euler"]["largest_dt"];
+  // What the energy did is said from the run, not assumed: a symplectic method keeps it in a
+  // bounded band, any other may drift; the change over the run is printed for both.
+  const bool symplectic = with_integrator(kind, [](auto i) { return decltype(i)::symplectic; });
+  const double change = (e.back() - e.front()) / e.front();
+  j["energy_change_over_run"] = change;
   a << "With " << integrator_name(kind) << " at dt = " << d.dt.value << " the total energy " << e.front()
-    << " varies by " << j["energy_variation_per_oscillation"].get<double>() * 100
-    << " % per oscillation: it is constant up to the integrator's bounded error. The largest dt with less than "
+    << " varies by " << j["energy_variation_per_oscillation"].get<double>() * 100 << " % per oscillation and changes by "
+    << change * 100 << " % over the run"
+    << (symplectic ? ": a symplectic method, its error stays bounded (no drift)"
+                   : ": the method is not symplectic, so its energy error can grow with time")
+    << ". The largest dt with less than "
     << d.tolerance * 100 << " % variation per oscillation is "
     << (lf.is_number() ? std::to_string(lf.get<double>()) : "not found") << " for leap-frog (omega dt = "
     << (lf.is_number() ? std::to_string(lf.get<double>() * scenes::two_body_omega(d.body)) : "-")
