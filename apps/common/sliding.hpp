@@ -107,7 +107,7 @@ template <int Dim, class Floor>
 TimeStepPlan plan_slide(const scenes::SlidingObjectDefinition& d, experiments::SlideSettings& s, SlideOptionText& text) {
   const auto model = scenes::make_sliding_object<Dim, Floor>(d);
   check_finite_start(model, "the sliding object");
-  const TimeStepPlan plan = experiments::plan_slide_time_step<Dim, Floor>(d, s);
+  const TimeStepPlan plan = experiments::plan_slide_time_step(model, s);  // the object built once
   if (!model.forces.template get<SpringForce>().springs.empty() && !(plan.estimate.omega_max > 0.0)) {
     throw UsageError("the sliding object: the stability estimate underflows: the parameters (--ks, --kd, --mass) are "
                      "too extreme to simulate");

@@ -45,12 +45,17 @@ struct SlideSettings {
   }
 };
 
-/// The time step of the slide: the stability estimate of the object's springs (once), then
-/// plan_time_step. Throws std::invalid_argument for a refused step.
+/// The time step of the slide for a built sliding object: the stability estimate of its
+/// springs, then plan_time_step. Throws std::invalid_argument for a refused step.
+template <class SlidingModel>
+TimeStepPlan plan_slide_time_step(const SlidingModel& model, const SlideSettings& s) {
+  return plan_time_step(s.integrator, scenes::sliding_object_stability(model), s.step);
+}
+
+/// The same, building the object from its definition.
 template <int Dim, class Floor>
 TimeStepPlan plan_slide_time_step(const scenes::SlidingObjectDefinition& d, const SlideSettings& s) {
-  const auto model = scenes::make_sliding_object<Dim, Floor>(d);
-  return plan_time_step(s.integrator, scenes::sliding_object_stability(model), s.step);
+  return plan_slide_time_step(scenes::make_sliding_object<Dim, Floor>(d), s);
 }
 
 /// One sample of the slide, at the instant of the positions.
