@@ -18,10 +18,10 @@
 #include <springs/experiments/gas.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -31,7 +31,13 @@ using namespace springs::event_driven;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+/// CPU time of this process [s]: on a machine shared with other jobs, wall time counts their
+/// share of the cores too; CPU time counts only this benchmark's (caches are still shared).
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 constexpr int repetitions = 5;
 
 /// N unit-mass spheres in the unit cube at packing fraction eta of the centre box (k T = 1).
@@ -129,7 +135,7 @@ void compare_time_stepping(const std::string& path) {
   // Exact: the pressure in 20 blocks, for its standard error.
   std::vector<double> blocks;
   double before = 0.0;
-  const auto t0 = Clock::now();
+  const auto t0 = cpu_seconds();
   for (int b = 1; b <= 20; ++b) {
     ed.advance_to(t_sim * b / 20.0);
     double impulse = 0.0;
@@ -137,7 +143,7 @@ void compare_time_stepping(const std::string& path) {
     blocks.push_back((impulse - before) / (t_sim / 20.0 * area));
     before = impulse;
   }
-  const double ed_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double ed_seconds = (cpu_seconds() - t0);
   const auto p_ed = experiments::mean_and_error(blocks);
   std::ofstream csv(path);
   csv << "method,dt_over_crossing_time,steps,pressure,pressure_error,relative_bias,wall_seconds\n";
@@ -153,9 +159,9 @@ void compare_time_stepping(const std::string& path) {
     SteppedGas ts(start, r);
     const double dt = f * lc;
     const long steps = static_cast<long>(std::llround(t_sim / dt));
-    const auto s0 = Clock::now();
+    const auto s0 = cpu_seconds();
     for (long k = 0; k < steps; ++k) ts.step(dt);
-    const double seconds = std::chrono::duration<double>(Clock::now() - s0).count();
+    const double seconds = (cpu_seconds() - s0);
     const double p = ts.impulse() / (static_cast<double>(steps) * dt * area);
     const double bias = p / p_ed.mean - 1;
     std::printf("%22g %10ld %14.6g %12.3g %10.3f %9.1fx\n", f, steps, p, bias, seconds, seconds / ed_seconds);
@@ -177,13 +183,15 @@ void compare_time_stepping(const std::string& path) {
 
 int main(int argc, char** argv) {
   std::string csv_path = "gas_events.csv";
-  long max_particles = 1000000;
+  long max_particles = 1000000, min_particles = 100;
   long events = 2000000;
   std::string compare_path;
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
     if (a == "--max-particles" && k + 1 < argc) {
       max_particles = std::atol(argv[++k]);
+    } else if (a == "--min-particles" && k + 1 < argc) {
+      min_particles = std::atol(argv[++k]);
     } else if (a == "--events" && k + 1 < argc) {
       events = std::atol(argv[++k]);
     } else if (a == "--compare" && k + 1 < argc) {
@@ -199,19 +207,19 @@ int main(int argc, char** argv) {
   csv << "particles,packing_fraction,events,collisions,pair_share,wall_share,cell_share,stale_share,"
          "ns_per_event_best,ns_per_event_median,collisions_per_second_best,bytes_per_particle,setup_seconds\n";
   std::printf("%9s %6s %12s %14s %14s %10s %8s\n", "N", "eta", "ns/event", "(median)", "collisions/s", "bytes/part", "setup s");
-  for (long n = 100; n <= max_particles; n *= 10) {
+  for (long n = min_particles; n <= max_particles; n *= 10) {
     for (const double eta : {0.001, 0.1, 0.3}) {
-      const auto t0 = Clock::now();
+      const auto t0 = cpu_seconds();
       auto gas = make_gas(n, eta);
-      const double setup = std::chrono::duration<double>(Clock::now() - t0).count();
+      const double setup = (cpu_seconds() - t0);
       for (long k = 0; k < n; ++k) gas.process_next();  // warm-up: leave the lattice behind
       std::vector<double> ns;
       const auto before = gas.tally();
       const long per_rep = std::max(1L, events / repetitions);
       for (int rep = 0; rep < repetitions; ++rep) {
-        const auto s = Clock::now();
+        const auto s = cpu_seconds();
         for (long k = 0; k < per_rep; ++k) gas.process_next();
-        ns.push_back(1e9 * std::chrono::duration<double>(Clock::now() - s).count() / static_cast<double>(per_rep));
+        ns.push_back(1e9 * (cpu_seconds() - s) / static_cast<double>(per_rep));
       }
       const auto& after = gas.tally();
       const double total = static_cast<double>(after.events() - before.events());
@@ -219,13 +227,14 @@ int main(int argc, char** argv) {
       const double walls = static_cast<double>(after.wall_collisions - before.wall_collisions);
       const double cells = static_cast<double>(after.cell_crossings - before.cell_crossings);
       const double stale = static_cast<double>(after.stale_events - before.stale_events);
+      const double tests = static_cast<double>(after.pair_tests - before.pair_tests);
       std::vector<double> sorted = ns;
       std::sort(sorted.begin(), sorted.end());
       const double best = sorted.front(), median = sorted[sorted.size() / 2];
       // Collisions (pair + wall) per second at the best repetition's cost per event.
       const double collisions_per_s = (pairs + walls) / total * 1e9 / best;
       const double bytes = static_cast<double>(gas.memory_bytes()) / static_cast<double>(n);
-      std::printf("%9ld %6.3f %12.1f %14.1f %14.3g %10.0f %8.2f\n", n, eta, best, median, collisions_per_s, bytes, setup);
+      std::printf("%9ld %6.3f %12.1f %14.1f %14.3g %10.0f %8.2f  tests/event %.1f cell %.2f stale %.2f\n", n, eta, best, median, collisions_per_s, bytes, setup, tests/total, cells/total, stale/total);
       csv << n << "," << eta << "," << total << "," << pairs + walls << "," << pairs / total << "," << walls / total << ","
           << cells / total << "," << stale / total << "," << best << "," << median << "," << collisions_per_s << ","
           << bytes << "," << setup << "\n";

@@ -60,7 +60,7 @@ TEST_CASE("head-on collision of equal and unequal masses: 1D elastic closed form
     // v1' = ((m1 - m2) v1 + 2 m2 v2) / (m1 + m2), v2' = ((m2 - m1) v2 + 2 m1 v1) / (m1 + m2).
     const double v1_after = ((m1 - m2) * v1 + 2 * m2 * v2) / (m1 + m2);
     const double v2_after = ((m2 - m1) * v2 + 2 * m1 * v1) / (m1 + m2);
-    const auto& v = gas.system().v;
+    const Matrix3 v = gas.system().v;
     // Round-off: a few operations on numbers of size 2, so 1e-15 absolute.
     CHECK_THAT(v(0, 0), WithinAbs(v1_after, 1e-15));
     CHECK_THAT(v(1, 0), WithinAbs(v2_after, 1e-15));
@@ -86,7 +86,7 @@ TEST_CASE("glancing collision: contact normal, exchanged normal component, kept 
   const Vector3 n(-s / sigma, b / sigma, 0);
   const Vector3 v0(V, 0, 0);
   const Vector3 v0_after = v0 - v0.dot(n) * n, v1_after = v0.dot(n) * n;
-  const auto& v = gas.system().v;
+  const Matrix3 v = gas.system().v;
   CHECK((Vector3(v.row(0)) - v0_after).norm() < 1e-15 * V);
   CHECK((Vector3(v.row(1)) - v1_after).norm() < 1e-15 * V);
   // The two leave at right angles (equal masses, one at rest).

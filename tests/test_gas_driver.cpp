@@ -49,10 +49,9 @@ double smallest_gap(const HardSphereGas<Dim>& gas) {
 template <int Dim>
 Event brute_force_next(const HardSphereGas<Dim>& gas) {
   Event best{never, EventKind::none, -1, -1};
-  const auto& s = gas.system();
   const double r = gas.radius();
   for (std::int32_t i = 0; i < gas.size(); ++i) {
-    const Vector<Dim> x = gas.position(i), v = s.v.row(i);
+    const Vector<Dim> x = gas.position(i), v = gas.velocity(i);
     for (int d = 0; d < Dim; ++d) {
       const double lo = plane_contact_time(x[d] - (gas.box().lower_at(d, gas.time()) + r), gas.box().lower_velocity[d] - v[d]);
       const double hi = plane_contact_time(gas.box().upper_at(d, gas.time()) - r - x[d], v[d] - gas.box().upper_velocity[d]);
@@ -60,7 +59,7 @@ Event brute_force_next(const HardSphereGas<Dim>& gas) {
       if (hi < best.time - gas.time()) best = Event{gas.time() + hi, EventKind::wall, i, 2 * d + 1};
     }
     for (std::int32_t j = 0; j < i; ++j) {
-      const double t = pair_contact_time<Dim>(x - gas.position(j), v - Vector<Dim>(s.v.row(j)), 2.0 * r);
+      const double t = pair_contact_time<Dim>(x - gas.position(j), v - gas.velocity(j), 2.0 * r);
       if (gas.time() + t < best.time) best = Event{gas.time() + t, EventKind::pair, i, j};
     }
   }
@@ -96,7 +95,7 @@ TEST_CASE("no two spheres overlap by more than round-off over 1e6 events at pack
   // eps (1 + t v_max) (eps = 2.2e-16, v_max about 4 thermal speeds). Allow 16 times that: a missed
   // collision would overlap by a fair part of sigma = 0.21.
   double v_max = 0.0;
-  for (Index i = 0; i < gas.system().size(); ++i) v_max = std::max(v_max, gas.system().v.row(i).norm());
+  for (std::int32_t i = 0; i < gas.size(); ++i) v_max = std::max(v_max, gas.velocity(i).norm());
   const double round_off = 16.0 * std::numeric_limits<double>::epsilon() * (1.0 + gas.time() * v_max);
   INFO("worst contact error " << worst_contact << ", smallest gap " << worst_gap << ", round-off " << round_off);
   CHECK(worst_contact < round_off);

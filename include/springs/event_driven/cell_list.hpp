@@ -6,6 +6,7 @@
 /// removal and a move to a neighbouring cell are O(1); storage is one head per cell and two links
 /// and Dim cell coordinates per particle, allocated once.
 
+#include <springs/event_driven/permutation.hpp>
 #include <springs/types.hpp>
 
 #include <algorithm>
@@ -94,7 +95,7 @@ class CellList {
     insert(i, c);
   }
 
-  /// Calls f(j) for every particle j != i in i's cell and the cells next to it.
+  /// Calls f(j) for every particle j != i in i's cell and the cells next to it (3^Dim cells).
   template <class F>
   void for_each_neighbour(std::int32_t i, F&& f) const {
     const Coords& c = coords_[static_cast<std::size_t>(i)];
@@ -103,19 +104,43 @@ class CellList {
       lo[d] = std::max(c[d] - 1, 0);
       hi[d] = std::min(c[d] + 1, count_[d] - 1);
     }
-    Coords k = lo;
-    for (;;) {
-      for (std::int32_t j = head_[static_cast<std::size_t>(linear(k))]; j >= 0; j = next_[static_cast<std::size_t>(j)]) {
-        if (j != i) f(j);
-      }
-      int d = 0;
-      while (d < Dim && k[d] == hi[d]) {
-        k[d] = lo[d];
-        ++d;
-      }
-      if (d == Dim) break;
-      ++k[d];
+    for_each_in(lo, hi, i, f);
+  }
+
+  /// After i moved one cell along axis d (step = +1 or -1), calls f(j) for every particle j in
+  /// the cells that have just become adjacent to i's: the layer of 3^(Dim - 1) cells one further
+  /// along axis d. The other neighbours were adjacent before the move.
+  template <class F>
+  void for_each_new_neighbour(std::int32_t i, int d, int step, F&& f) const {
+    const Coords& c = coords_[static_cast<std::size_t>(i)];
+    const std::int32_t layer = c[d] + step;
+    if (layer < 0 || layer >= count_[d]) return;
+    Coords lo{}, hi{};
+    for (int e = 0; e < Dim; ++e) {
+      lo[e] = std::max(c[e] - 1, 0);
+      hi[e] = std::min(c[e] + 1, count_[e] - 1);
     }
+    lo[d] = hi[d] = layer;
+    for_each_in(lo, hi, i, f);
+  }
+
+  /// The particles cell by cell (cells in memory order, axis 0 fastest) into `order` (resized
+  /// once): order[k] is the k-th particle met. O(N + cells).
+  void order_by_cell(std::vector<std::int32_t>& order) const {
+    order.resize(next_.size());
+    std::size_t k = 0;
+    for (const std::int32_t first : head_) {
+      for (std::int32_t j = first; j >= 0; j = next_[static_cast<std::size_t>(j)]) order[k++] = j;
+    }
+  }
+
+  /// Renames the particles: the one called order[k] is called k from now on; each keeps its cell.
+  /// `done` is scratch (permutation.hpp). O(N + cells).
+  void relabel(const std::vector<std::int32_t>& order, std::vector<std::uint8_t>& done) {
+    permute_in_place(coords_, order, done);
+    std::fill(head_.begin(), head_.end(), -1);
+    // Inserted from the last, each cell's list runs in increasing index.
+    for (auto k = static_cast<std::int32_t>(coords_.size()) - 1; k >= 0; --k) insert(k, coords_[static_cast<std::size_t>(k)]);
   }
 
   /// Heap memory held [bytes].
@@ -125,6 +150,28 @@ class CellList {
   }
 
  private:
+  /// Calls f(j) for every particle j != i in the cells lo ... hi (inclusive, per axis). Axis 0
+  /// is the fastest in memory, so each row of cells along it is a contiguous run of heads.
+  template <class F>
+  void for_each_in(const Coords& lo, const Coords& hi, std::int32_t i, F& f) const {
+    Coords k = lo;
+    for (;;) {
+      const std::int64_t row = linear(k);
+      for (std::int64_t cell = row, end = row + (hi[0] - lo[0]); cell <= end; ++cell) {
+        for (std::int32_t j = head_[static_cast<std::size_t>(cell)]; j >= 0; j = next_[static_cast<std::size_t>(j)]) {
+          if (j != i) f(j);
+        }
+      }
+      int d = 1;
+      while (d < Dim && k[d] == hi[d]) {
+        k[d] = lo[d];
+        ++d;
+      }
+      if (d >= Dim) break;
+      ++k[d];
+    }
+  }
+
   std::int64_t linear(const Coords& c) const {
     std::int64_t k = 0;
     for (int d = Dim - 1; d >= 0; --d) k = k * count_[d] + c[d];

@@ -28,13 +28,21 @@ inline constexpr double never = std::numeric_limits<double>::infinity();
 ///   so -b and the square root never cancel.
 /// An approaching pair that already overlaps by round-off (c <= 0) collides at once (t = 0), so
 /// the overlap is undone instead of growing.
+///
+/// `horizon` (default: none) is a time beyond which the caller has no use for the contact; a pair
+/// that surely touches only later returns `never` early, without the division and the root:
+/// since sqrt(b^2 - a c) <= -b, the contact is no earlier than c / (-2 b). Likewise a pair whose
+/// textbook discriminant b^2 - a c is negative by far more than its round-off (a relative 1e-8
+/// of b^2, against about 1e-16) surely misses. Neither shortcut changes a returned time.
 template <int Dim>
-inline double pair_contact_time(const Vector<Dim>& dr, const Vector<Dim>& dv, double sigma) {
+inline double pair_contact_time(const Vector<Dim>& dr, const Vector<Dim>& dv, double sigma, double horizon = never) {
   const double b = dr.dot(dv);
   if (!(b < 0.0)) return never;
   const double c = dr.squaredNorm() - sigma * sigma;
   if (c <= 0.0) return 0.0;
+  if (c > -2.0 * b * horizon) return never;  // touches after the horizon, if at all
   const double a = dv.squaredNorm();
+  if (b * b - a * c < -1e-8 * b * b) return never;  // surely passes by
   const double miss2 = (dr - (b / a) * dv).squaredNorm();
   if (miss2 >= sigma * sigma) return never;  // they pass each other
   const double discriminant = a * (sigma * sigma - miss2);

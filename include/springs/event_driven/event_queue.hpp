@@ -1,10 +1,14 @@
 #pragma once
 /// \file event_queue.hpp
-/// EventQueue: an indexed binary min-heap holding one key (the time of its next event) per
+/// EventQueue: an indexed 4-ary min-heap holding one key (the time of its next event) per
 /// particle. Changing a particle's key moves it up or down in O(log N); the earliest is read in
-/// O(1). Storage is two index arrays and the keys, allocated once (O(N) memory, no allocation per
-/// event). Ties are broken by the smaller particle index, so the order never depends on history.
+/// O(1). Each heap slot stores its key beside the particle index, so sifting compares keys that
+/// lie together in memory instead of looking each one up by particle (one cache line per heap
+/// level, not two). Storage is the slots and one slot index per particle, allocated once (O(N)
+/// memory, no allocation per event). Ties are broken by the smaller particle index, so the order
+/// never depends on history.
 
+#include <algorithm>
 #include <cassert>
 #include <cstdint>
 #include <vector>
@@ -21,9 +25,8 @@ class EventQueue {
   void reset(std::int32_t n) {
     heap_.resize(static_cast<std::size_t>(n));
     position_.resize(static_cast<std::size_t>(n));
-    key_.assign(static_cast<std::size_t>(n), 0.0);
     for (std::int32_t i = 0; i < n; ++i) {
-      heap_[static_cast<std::size_t>(i)] = i;
+      heap_[static_cast<std::size_t>(i)] = Slot{0.0, i};
       position_[static_cast<std::size_t>(i)] = i;
     }
   }
@@ -33,16 +36,17 @@ class EventQueue {
   /// The particle with the earliest key, and that key.
   std::int32_t top() const {
     assert(!heap_.empty() && "EventQueue::top on an empty queue");
-    return heap_[0];
+    return heap_[0].particle;
   }
-  double top_key() const { return key_[static_cast<std::size_t>(heap_[0])]; }
-  double key(std::int32_t i) const { return key_[static_cast<std::size_t>(i)]; }
+  double top_key() const { return heap_[0].key; }
+  double key(std::int32_t i) const { return heap_[static_cast<std::size_t>(position_[static_cast<std::size_t>(i)])].key; }
 
   /// Sets particle i's key and restores the heap order: O(log N).
   void update(std::int32_t i, double key) {
-    const double old = key_[static_cast<std::size_t>(i)];
-    key_[static_cast<std::size_t>(i)] = key;
     const std::int32_t at = position_[static_cast<std::size_t>(i)];
+    Slot& s = heap_[static_cast<std::size_t>(at)];
+    const double old = s.key;
+    s.key = key;
     if (key < old) {
       sift_up(at);
     } else {
@@ -50,26 +54,34 @@ class EventQueue {
     }
   }
 
-  /// Rebuilds the heap order from all keys at once (after setting them with set_key): O(N).
-  void set_key(std::int32_t i, double key) { key_[static_cast<std::size_t>(i)] = key; }
+  /// Sets a key without restoring the order; call rebuild() after setting them all: O(N).
+  void set_key(std::int32_t i, double key) { heap_[static_cast<std::size_t>(position_[static_cast<std::size_t>(i)])].key = key; }
   void rebuild() {
-    for (std::int32_t at = size() / 2 - 1; at >= 0; --at) sift_down(at);
+    for (std::int32_t at = (size() - 2) / arity; at >= 0; --at) sift_down(at);
   }
 
+  /// Heap memory held [bytes].
+  std::size_t memory_bytes() const { return heap_.capacity() * sizeof(Slot) + position_.capacity() * sizeof(std::int32_t); }
+
  private:
-  bool before(std::int32_t a, std::int32_t b) const {
-    const double ka = key_[static_cast<std::size_t>(a)], kb = key_[static_cast<std::size_t>(b)];
-    return ka < kb || (ka == kb && a < b);
-  }
-  void place(std::int32_t at, std::int32_t particle) {
-    heap_[static_cast<std::size_t>(at)] = particle;
-    position_[static_cast<std::size_t>(particle)] = at;
+  /// Children per node: a 4-ary heap is half as deep as a binary one, and a node's 4 children
+  /// (16 bytes each) share one or two cache lines.
+  static constexpr std::int32_t arity = 4;
+
+  struct Slot {
+    double key;
+    std::int32_t particle;
+  };
+  static bool before(const Slot& a, const Slot& b) { return a.key < b.key || (a.key == b.key && a.particle < b.particle); }
+  void place(std::int32_t at, const Slot& s) {
+    heap_[static_cast<std::size_t>(at)] = s;
+    position_[static_cast<std::size_t>(s.particle)] = at;
   }
   void sift_up(std::int32_t at) {
-    const std::int32_t p = heap_[static_cast<std::size_t>(at)];
+    const Slot p = heap_[static_cast<std::size_t>(at)];
     while (at > 0) {
-      const std::int32_t parent = (at - 1) / 2;
-      const std::int32_t q = heap_[static_cast<std::size_t>(parent)];
+      const std::int32_t parent = (at - 1) / arity;
+      const Slot& q = heap_[static_cast<std::size_t>(parent)];
       if (!before(p, q)) break;
       place(at, q);
       at = parent;
@@ -78,13 +90,16 @@ class EventQueue {
   }
   void sift_down(std::int32_t at) {
     const std::int32_t n = size();
-    const std::int32_t p = heap_[static_cast<std::size_t>(at)];
+    const Slot p = heap_[static_cast<std::size_t>(at)];
     for (;;) {
-      std::int32_t child = 2 * at + 1;
-      if (child >= n) break;
-      const std::int32_t right = child + 1;
-      if (right < n && before(heap_[static_cast<std::size_t>(right)], heap_[static_cast<std::size_t>(child)])) child = right;
-      const std::int32_t c = heap_[static_cast<std::size_t>(child)];
+      const std::int32_t first = arity * at + 1;
+      if (first >= n) break;
+      const std::int32_t last = std::min(first + arity, n);
+      std::int32_t child = first;
+      for (std::int32_t k = first + 1; k < last; ++k) {
+        if (before(heap_[static_cast<std::size_t>(k)], heap_[static_cast<std::size_t>(child)])) child = k;
+      }
+      const Slot& c = heap_[static_cast<std::size_t>(child)];
       if (!before(c, p)) break;
       place(at, c);
       at = child;
@@ -92,9 +107,8 @@ class EventQueue {
     place(at, p);
   }
 
-  std::vector<std::int32_t> heap_;      ///< particle at each heap slot
+  std::vector<Slot> heap_;              ///< key and particle of each heap slot
   std::vector<std::int32_t> position_;  ///< heap slot of each particle
-  std::vector<double> key_;             ///< each particle's next event time
 };
 
 }  // namespace springs::event_driven

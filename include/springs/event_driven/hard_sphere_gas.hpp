@@ -7,20 +7,28 @@
 ///
 /// How it works (after Lubachevsky's one-event-per-particle scheme, as in most event-driven MD):
 /// - Every particle stores its position at its own last-update time t_i ("delayed states"), so an
-///   event touches only the particles in it; its position at time t is x_i + v_i (t - t_i).
-/// - Every particle holds one scheduled event, the earliest of: a contact with a sphere in its
-///   own or an adjacent cell of a CellList, a contact with one of the 2 Dim walls, or the crossing
-///   into the next cell. An EventQueue (binary heap over particles) gives the earliest: O(log N).
-/// - A pair event records the partner's collision counter; when the partner has collided since,
-///   the event is stale and the particle's event is recomputed instead (invalidation counters).
-///   Every particle that changes velocity rescans its neighbours, so the earliest true event is
-///   always in some particle's slot.
+///   event touches only the particles in it; its position at time t is x_i + v_i (t - t_i). The
+///   state an event reads of each candidate partner (x, t_i, v, collision counter) is one 64-byte
+///   record, one cache line.
+/// - Every particle holds one scheduled event, the earliest of: its predicted contact with a
+///   sphere in its own or an adjacent cell of a CellList, a contact with one of the 2 Dim walls,
+///   or the crossing into the next cell. An EventQueue (4-ary heap over particles) gives the
+///   earliest: O(log N). The queue holds exactly N entries whatever happens.
+/// - A pair prediction records the partner's collision counter; when the partner has collided
+///   since, the event is stale and the particle's contact is predicted anew (invalidation
+///   counters). Every particle that changes velocity rescans its 3^Dim cells, so the earliest true
+///   event is always in some particle's slot.
+/// - A cell crossing changes no velocity, so a current prediction stays valid: the particle only
+///   scans the 3^(Dim-1) cells that have just become adjacent (Rapaport's scheme).
+/// - The particles are stored in the order of their cells, re-sorted every few N events as the gas
+///   mixes, so that the neighbours an event reads lie close together in memory.
 /// Memory is O(N), and after construction no event allocates.
 
 #include <springs/event_driven/box.hpp>
 #include <springs/event_driven/cell_list.hpp>
 #include <springs/event_driven/collision_time.hpp>
 #include <springs/event_driven/event_queue.hpp>
+#include <springs/event_driven/permutation.hpp>
 #include <springs/particle_system.hpp>
 
 #include <algorithm>
@@ -57,6 +65,7 @@ struct GasTally {
   std::int64_t wall_collisions = 0;
   std::int64_t cell_crossings = 0;
   std::int64_t stale_events = 0;
+  std::int64_t pair_tests = 0;                 ///< candidate pairs whose contact time was computed (cost, not events)
   std::array<double, 2 * Dim> wall_impulse{};  ///< momentum delivered to each wall along its outward normal [kg m/s]
   std::array<double, 2 * Dim> wall_work{};     ///< work each wall did on the gas [J] (0 for static walls)
   double pair_virial = 0.0;                    ///< sum over pair collisions of r_ij . J_i [kg m^2/s] (J_i the impulse on i)
@@ -69,123 +78,168 @@ class HardSphereGas {
   using VectorType = Vector<Dim>;
   using MatrixType = Matrix<Dim>;
 
+  /// The most cells of the cell list per particle (fewer when a cell would be narrower than 2 r).
+  static constexpr std::int64_t cells_per_particle = 4;
+  /// Events between two re-sorts of the particles' storage by cell, per particle.
+  static constexpr std::int64_t sort_interval_per_particle = 2;
+
   /// A gas of the spheres in `system` (positions and velocities at time t0, per-particle masses),
   /// each of radius `radius` [m], in `box`. Throws std::invalid_argument when a sphere pokes
   /// through a wall or two spheres overlap at t0.
-  HardSphereGas(ParticleSystem<Dim> system, double radius, const Box<Dim>& box, double t0 = 0.0)
-      : system_(std::move(system)), radius_(radius), sigma_(2.0 * radius), box_(box), time_(t0) {
+  HardSphereGas(const ParticleSystem<Dim>& system, double radius, const Box<Dim>& box, double t0 = 0.0)
+      : mass_(system.mass), inverse_mass_(system.inverse_mass), radius_(radius), sigma_(2.0 * radius), box_(box), time_(t0) {
     if (!(radius > 0.0) || !std::isfinite(radius)) {
       throw std::invalid_argument("HardSphereGas: the radius must be positive, got " + std::to_string(radius));
     }
-    const auto n = static_cast<std::int32_t>(system_.size());
-    if (system_.first_non_finite() >= 0) throw std::invalid_argument("HardSphereGas: non-finite position or velocity");
+    const auto n = static_cast<std::int32_t>(system.size());
+    if (system.first_non_finite() >= 0) throw std::invalid_argument("HardSphereGas: non-finite position or velocity");
     for (std::int32_t i = 0; i < n; ++i) {
       for (int d = 0; d < Dim; ++d) {
-        const double x = system_.x(i, d);
+        const double x = system.x(i, d);
         if (x - radius < box_.lower_at(d, t0) || x + radius > box_.upper_at(d, t0)) {
           throw std::invalid_argument("HardSphereGas: sphere " + std::to_string(i) + " is not inside the box at the start");
         }
       }
     }
-    local_time_.assign(static_cast<std::size_t>(n), t0);
-    counter_.assign(static_cast<std::size_t>(n), 0);
-    kind_.assign(static_cast<std::size_t>(n), EventKind::none);
-    partner_.assign(static_cast<std::size_t>(n), -1);
-    partner_counter_.assign(static_cast<std::size_t>(n), 0);
+    particles_.resize(static_cast<std::size_t>(n));
+    id_.resize(static_cast<std::size_t>(n));
+    slot_.resize(static_cast<std::size_t>(n));
+    for (std::int32_t i = 0; i < n; ++i) {
+      Particle& p = particles_[static_cast<std::size_t>(i)];
+      p.x = system.x.row(i);
+      p.v = system.v.row(i);
+      p.t = t0;
+      p.counter = 0;
+      id_[static_cast<std::size_t>(i)] = slot_[static_cast<std::size_t>(i)] = i;
+    }
+    plans_.assign(static_cast<std::size_t>(n), Plan{});
     // The cells cover the box at the start and are at least one contact distance wide (plus a
-    // relative 1e-9 so that round-off never makes them narrower), about one particle per cell.
+    // relative 1e-9 so that round-off never makes them narrower), and there are at most
+    // cells_per_particle of them per particle. Dense gases (packing 0.1 and 0.3) so get cells one
+    // diameter wide, the narrowest allowed, with 0.2-0.6 particles in each; a dilute one gets
+    // about 1/4 particle per cell (benchmarks/gas_events.cpp: more cells mean fewer candidate
+    // pairs per scan but more crossings; see docs/performance.md for the measured trade-off).
     // Spheres that a growing box lets past the grid stay in its edge cells, which is still correct.
     VectorType lower, upper;
     for (int d = 0; d < Dim; ++d) {
       lower[d] = box_.lower_at(d, t0);
       upper[d] = box_.upper_at(d, t0);
     }
-    cells_ = CellList<Dim>(lower, upper, sigma_ * (1.0 + 1e-9), std::max<std::int64_t>(n, 1), n);
-    for (std::int32_t i = 0; i < n; ++i) cells_.insert(i, cells_.cell_of(system_.x.row(i)));
+    cells_ = CellList<Dim>(lower, upper, sigma_ * (1.0 + 1e-9), std::max<std::int64_t>(cells_per_particle * n, 1), n);
+    for (std::int32_t i = 0; i < n; ++i) cells_.insert(i, cells_.cell_of(particles_[static_cast<std::size_t>(i)].x));
     for (std::int32_t i = 0; i < n; ++i) {
       cells_.for_each_neighbour(i, [&](std::int32_t j) {
-        if ((system_.x.row(i) - system_.x.row(j)).squaredNorm() < sigma_ * sigma_) {
+        if ((particles_[static_cast<std::size_t>(i)].x - particles_[static_cast<std::size_t>(j)].x).squaredNorm() < sigma_ * sigma_) {
           throw std::invalid_argument("HardSphereGas: spheres " + std::to_string(std::min(i, j)) + " and " +
                                       std::to_string(std::max(i, j)) + " overlap at the start");
         }
       });
     }
     queue_.reset(n);
-    for (std::int32_t i = 0; i < n; ++i) queue_.set_key(i, schedule(i));
+    sort_by_cell();  // before any plan exists: only the storage order changes
+    for (std::int32_t k = 0; k < n; ++k) {
+      find_pair(k);
+      queue_.set_key(k, schedule(k));
+    }
     queue_.rebuild();
   }
 
-  std::int32_t size() const { return static_cast<std::int32_t>(system_.size()); }
+  std::int32_t size() const { return static_cast<std::int32_t>(particles_.size()); }
   double radius() const { return radius_; }
   double time() const { return time_; }
   const Box<Dim>& box() const { return box_; }
   const GasTally<Dim>& tally() const { return tally_; }
-  const CellList<Dim>& cells() const { return cells_; }
+  const EventQueue& queue() const { return queue_; }
 
-  /// The state. Positions are at each particle's own last-update time; call synchronize() first
-  /// to have them all at time(). Velocities and masses are always current.
-  const ParticleSystem<Dim>& system() const { return system_; }
+  /// The state at time(): positions, velocities and masses (forces zero), built on each call: O(N).
+  ParticleSystem<Dim> system() const {
+    ParticleSystem<Dim> s(size());
+    for (std::int32_t i = 0; i < size(); ++i) {
+      s.x.row(i) = position(i);
+      s.v.row(i) = velocity(i);
+      s.mass[i] = mass_[slot(i)];
+      s.inverse_mass[i] = inverse_mass_[slot(i)];
+    }
+    return s;
+  }
 
   /// Position of particle i at time() [m].
-  VectorType position(std::int32_t i) const {
-    return system_.x.row(i) + system_.v.row(i) * (time_ - local_time_[static_cast<std::size_t>(i)]);
-  }
+  VectorType position(std::int32_t i) const { return position_at(slot(i)); }
+
+  /// Velocity of particle i [m/s] (constant between its collisions).
+  const VectorType& velocity(std::int32_t i) const { return particles_[static_cast<std::size_t>(slot(i))].v; }
 
   /// Every position at time() into `out` (resized once) [m].
   void positions(MatrixType& out) const {
-    out.resize(system_.size(), Dim);
+    out.resize(size(), Dim);
     for (std::int32_t i = 0; i < size(); ++i) out.row(i) = position(i);
   }
 
   /// Moves every stored position to time(): O(N). Changes nothing physical.
   void synchronize() {
-    for (std::int32_t i = 0; i < size(); ++i) advance_particle(i);
+    for (std::int32_t k = 0; k < size(); ++k) advance_particle(k);
   }
 
   /// Total kinetic energy  E_k = sum m v^2 / 2  [J]: O(N).
   double kinetic_energy() const {
     double e = 0.0;
-    for (std::int32_t i = 0; i < size(); ++i) e += system_.mass[i] * system_.v.row(i).squaredNorm();
+    for (std::int32_t k = 0; k < size(); ++k) e += mass_[k] * particles_[static_cast<std::size_t>(k)].v.squaredNorm();
     return 0.5 * e;
   }
 
   /// Time of the next scheduled queue entry [s] (may be stale or a cell crossing).
   double next_event_time() const { return size() > 0 ? queue_.top_key() : never; }
 
-  /// Processes the earliest queue entry, whatever its kind, and returns it.
+  /// Processes the earliest queue entry, whatever its kind, and returns it (particles by the
+  /// index they have in the ParticleSystem the gas was made from).
   Event process_next() {
+    if (size() > 0 && ++events_since_sort_ > sort_interval_per_particle * size()) sort_by_cell();
     const std::int32_t i = queue_.top();
-    Event e{queue_.top_key(), kind_[static_cast<std::size_t>(i)], i, partner_[static_cast<std::size_t>(i)]};
-    if (e.kind == EventKind::none) return e;  // nothing will ever happen
+    Plan& plan = plans_[static_cast<std::size_t>(i)];
+    Event e{queue_.top_key(), plan.kind, i, plan.other};
+    if (e.kind == EventKind::none) return named(e);  // nothing will ever happen
     time_ = e.time;
     switch (e.kind) {
       case EventKind::pair: {
         const std::int32_t j = e.other;
-        if (counter_[static_cast<std::size_t>(j)] != partner_counter_[static_cast<std::size_t>(i)]) {
+        if (!pair_is_current(plan)) {
           e.kind = EventKind::stale;
           ++tally_.stale_events;
+          find_pair(i);
           queue_.update(i, schedule(i));
           break;
         }
         collide_pair(i, j);
+        find_pair(i);
         queue_.update(i, schedule(i));
+        find_pair(j);
         queue_.update(j, schedule(j));
         break;
       }
       case EventKind::wall:
         collide_wall(i, e.other);
+        find_pair(i);
         queue_.update(i, schedule(i));
         break;
       case EventKind::cell: {
         const int d = e.other;
-        cells_.shift(i, d, system_.v(i, d) > 0.0 ? 1 : -1);
+        const int step = particles_[static_cast<std::size_t>(i)].v[d] > 0.0 ? 1 : -1;
+        cells_.shift(i, d, step);
         ++tally_.cell_crossings;
+        // The velocity is unchanged, so a current pair prediction (or the prediction of none)
+        // still holds; only the layer of cells that has just become adjacent can hold an earlier
+        // contact.
+        if (plan.partner < 0 || pair_is_current(plan)) {
+          consider_pairs(i, [&](auto&& f) { cells_.for_each_new_neighbour(i, d, step, f); });
+        } else {
+          find_pair(i);
+        }
         queue_.update(i, schedule(i));
         break;
       }
       default: break;
     }
-    return e;
+    return named(e);
   }
 
   /// Processes queue entries up to and including the next pair or wall collision; returns it
@@ -208,22 +262,88 @@ class HardSphereGas {
     return count;
   }
 
-  /// Heap memory held by the driver, state included [bytes].
+  /// Heap memory held by the driver, state and scratch included [bytes].
   std::size_t memory_bytes() const {
-    const std::size_t n = static_cast<std::size_t>(size());
-    return n * (3 * Dim + 2) * sizeof(double)  // x, v, f, mass, inverse mass
-           + local_time_.capacity() * sizeof(double) + counter_.capacity() * sizeof(std::uint32_t) +
-           kind_.capacity() * sizeof(EventKind) + partner_.capacity() * sizeof(std::int32_t) +
-           partner_counter_.capacity() * sizeof(std::uint32_t) + n * (2 * sizeof(std::int32_t) + sizeof(double)) +
-           cells_.memory_bytes();
+    return particles_.capacity() * sizeof(Particle) + plans_.capacity() * sizeof(Plan) +
+           static_cast<std::size_t>(mass_.size() + inverse_mass_.size()) * sizeof(double) +
+           (id_.capacity() + slot_.capacity() + order_.capacity() + new_slot_.capacity()) * sizeof(std::int32_t) +
+           done_.capacity() + queue_.memory_bytes() + cells_.memory_bytes();
   }
 
  private:
-  void advance_particle(std::int32_t i) {
-    double& ti = local_time_[static_cast<std::size_t>(i)];
-    if (ti != time_) {
-      system_.x.row(i) += system_.v.row(i) * (time_ - ti);
-      ti = time_;
+  /// The state an event reads of every candidate partner, in one 64-byte cache line (3D):
+  /// the position x at the particle's own last-update time t ("delayed state"), its velocity,
+  /// and its collision counter (which invalidates the partners' predictions).
+  struct alignas(64) Particle {
+    VectorType x;
+    double t;
+    VectorType v;
+    std::uint32_t counter;
+  };
+
+  /// What a particle has scheduled: its earliest predicted pair contact (absolute time, partner
+  /// and the partner's counter then), and the event in the queue (its time, kind and partner, wall
+  /// or axis), the earliest of that contact, the walls and the next cell crossing.
+  struct Plan {
+    double pair_time = never;
+    double time = never;
+    std::int32_t partner = -1;
+    std::uint32_t partner_counter = 0;
+    std::int32_t other = -1;
+    EventKind kind = EventKind::none;
+  };
+
+  // Inside, particles are numbered by their place in storage (k), which sort_by_cell() changes;
+  // id_[k] is the particle's index in the ParticleSystem the gas was made from (i), slot_ the
+  // inverse.
+  std::int32_t slot(std::int32_t i) const { return slot_[static_cast<std::size_t>(i)]; }
+  Event named(Event e) const {
+    e.particle = id_[static_cast<std::size_t>(e.particle)];
+    if (e.kind == EventKind::pair || e.kind == EventKind::stale) e.other = id_[static_cast<std::size_t>(e.other)];
+    return e;
+  }
+
+  /// Renumbers the particles in the order of the cells they are in, so that the neighbours an
+  /// event scans lie close together in memory (the gas mixes, so this is redone every
+  /// sort_interval_per_particle N events: O(N) each time, O(1) per event). Changes nothing
+  /// physical; ties between exactly simultaneous events may be broken in another order.
+  void sort_by_cell() {
+    events_since_sort_ = 0;
+    const auto n = static_cast<std::size_t>(size());
+    cells_.order_by_cell(order_);
+    new_slot_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) new_slot_[static_cast<std::size_t>(order_[k])] = static_cast<std::int32_t>(k);
+    permute_in_place(particles_, order_, done_);
+    permute_in_place(plans_, order_, done_);
+    permute_in_place(mass_, order_, done_);
+    permute_in_place(inverse_mass_, order_, done_);
+    permute_in_place(id_, order_, done_);
+    for (std::size_t k = 0; k < n; ++k) {
+      slot_[static_cast<std::size_t>(id_[k])] = static_cast<std::int32_t>(k);
+      Plan& plan = plans_[k];
+      if (plan.partner >= 0) plan.partner = new_slot_[static_cast<std::size_t>(plan.partner)];
+      if (plan.kind == EventKind::pair) plan.other = new_slot_[static_cast<std::size_t>(plan.other)];
+    }
+    cells_.relabel(order_, done_);
+    queue_.reset(size());
+    for (std::size_t k = 0; k < n; ++k) queue_.set_key(static_cast<std::int32_t>(k), plans_[k].time);
+    queue_.rebuild();
+  }
+
+  VectorType position_at(std::int32_t k) const {
+    const Particle& p = particles_[static_cast<std::size_t>(k)];
+    return p.x + p.v * (time_ - p.t);
+  }
+
+  bool pair_is_current(const Plan& plan) const {
+    return plan.partner >= 0 && particles_[static_cast<std::size_t>(plan.partner)].counter == plan.partner_counter;
+  }
+
+  void advance_particle(std::int32_t k) {
+    Particle& p = particles_[static_cast<std::size_t>(k)];
+    if (p.t != time_) {
+      p.x += p.v * (time_ - p.t);
+      p.t = time_;
     }
   }
 
@@ -231,39 +351,74 @@ class HardSphereGas {
   void collide_pair(std::int32_t i, std::int32_t j) {
     advance_particle(i);
     advance_particle(j);
-    const VectorType dr = system_.x.row(i) - system_.x.row(j);
+    Particle& a = particles_[static_cast<std::size_t>(i)];
+    Particle& b = particles_[static_cast<std::size_t>(j)];
+    const VectorType dr = a.x - b.x;
     const VectorType n = dr / dr.norm();
-    const VectorType dv = system_.v.row(i) - system_.v.row(j);
-    const VectorType impulse = elastic_pair_impulse<Dim>(n, dv, system_.mass[i], system_.mass[j]);
-    system_.v.row(i) += impulse * system_.inverse_mass[i];
-    system_.v.row(j) -= impulse * system_.inverse_mass[j];
+    const VectorType dv = a.v - b.v;
+    const VectorType impulse = elastic_pair_impulse<Dim>(n, dv, mass_[i], mass_[j]);
+    a.v += impulse * inverse_mass_[i];
+    b.v -= impulse * inverse_mass_[j];
     tally_.pair_virial += dr.dot(impulse);
     ++tally_.pair_collisions;
-    ++counter_[static_cast<std::size_t>(i)];
-    ++counter_[static_cast<std::size_t>(j)];
+    ++a.counter;
+    ++b.counter;
   }
 
   /// Reflection off wall k moving at w: v_perp -> 2 w - v_perp (collision_time.hpp).
   void collide_wall(std::int32_t i, int k) {
     advance_particle(i);
+    Particle& p = particles_[static_cast<std::size_t>(i)];
     const int d = k / 2;
     const double w = box_.wall_velocity(k);
-    const double before = system_.v(i, d);
+    const double before = p.v[d];
     const double after = reflect_off_moving_wall(before, w);
-    const double m = system_.mass[i];
-    system_.v(i, d) = after;
+    const double m = mass_[i];
+    p.v[d] = after;
     // Outward normal: -e_d for the lower wall, +e_d for the upper one.
     tally_.wall_impulse[static_cast<std::size_t>(k)] += (k % 2 ? 1.0 : -1.0) * m * (before - after);
     tally_.wall_work[static_cast<std::size_t>(k)] += 0.5 * m * (after * after - before * before);
     ++tally_.wall_collisions;
-    ++counter_[static_cast<std::size_t>(i)];
+    ++p.counter;
   }
 
-  /// Finds particle i's earliest event from time(), stores its kind and partner, returns its time.
+  /// Calls f(j) for each neighbour j of i that `scan` visits, keeping in i's plan the earliest
+  /// contact found if it comes before the one there.
+  template <class Scan>
+  void consider_pairs(std::int32_t i, Scan&& scan) {
+    Plan& plan = plans_[static_cast<std::size_t>(i)];
+    const VectorType x = position_at(i);
+    const VectorType v = particles_[static_cast<std::size_t>(i)].v;
+    std::int64_t tests = 0;
+    scan([&](std::int32_t j) {
+      const Particle& b = particles_[static_cast<std::size_t>(j)];
+      ++tests;
+      // Only contacts before the one already predicted matter (the 1e-12 keeps exact ties).
+      const double horizon = (plan.pair_time - time_) * (1.0 + 1e-12);
+      const double t = time_ + pair_contact_time<Dim>(x - (b.x + b.v * (time_ - b.t)), v - b.v, sigma_, horizon);
+      if (t < plan.pair_time) {
+        plan.pair_time = t;
+        plan.partner = j;
+        plan.partner_counter = b.counter;
+      }
+    });
+    tally_.pair_tests += tests;
+  }
+
+  /// Predicts i's earliest contact with a sphere in its own or an adjacent cell, from time().
+  void find_pair(std::int32_t i) {
+    Plan& plan = plans_[static_cast<std::size_t>(i)];
+    plan.pair_time = never;
+    plan.partner = -1;
+    consider_pairs(i, [&](auto&& f) { cells_.for_each_neighbour(i, f); });
+  }
+
+  /// Schedules i's earliest event from time(): its predicted pair contact, a wall or the next
+  /// cell crossing. Stores its time, kind and partner, and returns the time.
   double schedule(std::int32_t i) {
-    const auto s = static_cast<std::size_t>(i);
-    const VectorType x = position(i);
-    const VectorType v = system_.v.row(i);
+    Plan& plan = plans_[static_cast<std::size_t>(i)];
+    const VectorType x = position_at(i);
+    const VectorType& v = particles_[static_cast<std::size_t>(i)].v;
     double best = never;
     EventKind kind = EventKind::none;
     std::int32_t other = -1;
@@ -282,29 +437,30 @@ class HardSphereGas {
       }
       if (t_cell < best) best = t_cell, kind = EventKind::cell, other = d;
     }
-    cells_.for_each_neighbour(i, [&](std::int32_t j) {
-      const double t = pair_contact_time<Dim>(x - position(j), v - system_.v.row(j), sigma_);
-      if (t < best) best = t, kind = EventKind::pair, other = j;
-    });
-    kind_[s] = kind;
-    partner_[s] = other;
-    if (kind == EventKind::pair) partner_counter_[s] = counter_[static_cast<std::size_t>(other)];
-    return time_ + best;
+    best += time_;
+    if (plan.pair_time < best) best = plan.pair_time, kind = EventKind::pair, other = plan.partner;
+    plan.kind = kind;
+    plan.other = other;
+    plan.time = best;
+    return best;
   }
 
-  ParticleSystem<Dim> system_;
+  std::vector<Particle> particles_;  ///< the hot state, in storage order
+  std::vector<Plan> plans_;          ///< each particle's scheduled event
+  ScalarArray mass_;                 ///< masses [kg]
+  ScalarArray inverse_mass_;         ///< 1 / mass [1/kg]
+  std::vector<std::int32_t> id_;     ///< each stored particle's index in the original system
+  std::vector<std::int32_t> slot_;   ///< each original particle's place in storage
   double radius_;
   double sigma_;  ///< contact distance 2 r [m]
   Box<Dim> box_;
   double time_;
-  std::vector<double> local_time_;             ///< time of each stored position [s]
-  std::vector<std::uint32_t> counter_;         ///< collisions of each particle (invalidates partners' events)
-  std::vector<EventKind> kind_;                ///< kind of each particle's scheduled event
-  std::vector<std::int32_t> partner_;          ///< its partner, wall or axis
-  std::vector<std::uint32_t> partner_counter_; ///< the partner's counter when scheduled
   CellList<Dim> cells_;
   EventQueue queue_;
   GasTally<Dim> tally_;
+  std::int64_t events_since_sort_ = 0;
+  std::vector<std::int32_t> order_, new_slot_;  ///< sort_by_cell scratch, allocated once
+  std::vector<std::uint8_t> done_;              ///< permutation scratch
 };
 
 }  // namespace springs::event_driven
