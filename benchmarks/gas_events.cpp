@@ -8,16 +8,22 @@
 // air's packing fraction, the pressure against dt and the wall time next to the exact method's
 // over the same simulated time, and the dt (and time) a pressure bias of 1e-3 needs (COMPARISON.csv).
 //
-// Usage: gas_events [RESULTS.csv] [--max-particles N] [--events E] [--compare COMPARISON.csv]
+// Usage: gas_events [RESULTS.csv] [--min-particles N] [--max-particles N] [--events E] [--compare COMPARISON.csv]
+//   --min-particles N  smallest N (default 100), the reference of the cost ratios
 //   --max-particles N  largest N (default 1000000; the smoke test uses 1000)
 //   --events E         events timed per configuration after a warm-up of N events
 //                      (default 2000000), in 5 repetitions; the table gives the best and the median.
+// Columns: cost per event (CPU time), events and collisions (pair + wall) per second, the share of
+// collisions and of cell crossings among the events, candidate pairs tested per event, the cost per
+// event over that at the smallest N next to ln N / ln N_min (growth no faster than log N keeps the
+// first at or below the second), and the driver's memory per particle.
 // Units: a box of side 1, k T = m = 1 (unit thermal speed); the cost does not depend on units.
 
 #include <springs/event_driven/hard_sphere_gas.hpp>
 #include <springs/experiments/gas.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -39,6 +45,7 @@ double cpu_seconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 constexpr int repetitions = 5;
+constexpr std::array<double, 3> packings{0.001, 0.1, 0.3};
 
 /// N unit-mass spheres in the unit cube at packing fraction eta of the centre box (k T = 1).
 HardSphereGas<3> make_gas(long n, double eta) {
@@ -204,11 +211,17 @@ int main(int argc, char** argv) {
     }
   }
   std::ofstream csv(csv_path);
-  csv << "particles,packing_fraction,events,collisions,pair_share,wall_share,cell_share,stale_share,"
-         "ns_per_event_best,ns_per_event_median,collisions_per_second_best,bytes_per_particle,setup_seconds\n";
-  std::printf("%9s %6s %12s %14s %14s %10s %8s\n", "N", "eta", "ns/event", "(median)", "collisions/s", "bytes/part", "setup s");
+  csv << "particles,packing_fraction,events,collisions,pair_share,wall_share,cell_share,stale_share,pair_tests_per_event,"
+         "ns_per_event_best,ns_per_event_median,events_per_second_best,collisions_per_second_best,"
+         "cost_ratio_to_smallest,log_ratio_to_smallest,bytes_per_particle,setup_seconds\n";
+  std::printf("CPU time of this process (the machine may be shared: caches are); best and median of %d repetitions\n",
+              repetitions);
+  std::printf("%9s %6s %9s %9s %11s %12s %7s %7s %7s %6s %6s %7s\n", "N", "eta", "ns/event", "(median)", "events/s",
+              "collisions/s", "coll %", "cell %", "tests", "cost", "log", "B/part");
+  std::array<double, 3> smallest_cost{};  // ns per event at the smallest N, per packing fraction
   for (long n = min_particles; n <= max_particles; n *= 10) {
-    for (const double eta : {0.001, 0.1, 0.3}) {
+    for (std::size_t p = 0; p < packings.size(); ++p) {
+      const double eta = packings[p];
       const auto t0 = cpu_seconds();
       auto gas = make_gas(n, eta);
       const double setup = (cpu_seconds() - t0);
@@ -227,17 +240,25 @@ int main(int argc, char** argv) {
       const double walls = static_cast<double>(after.wall_collisions - before.wall_collisions);
       const double cells = static_cast<double>(after.cell_crossings - before.cell_crossings);
       const double stale = static_cast<double>(after.stale_events - before.stale_events);
-      const double tests = static_cast<double>(after.pair_tests - before.pair_tests);
+      const double tests = static_cast<double>(after.pair_tests - before.pair_tests) / total;
       std::vector<double> sorted = ns;
       std::sort(sorted.begin(), sorted.end());
       const double best = sorted.front(), median = sorted[sorted.size() / 2];
       // Collisions (pair + wall) per second at the best repetition's cost per event.
-      const double collisions_per_s = (pairs + walls) / total * 1e9 / best;
+      const double events_per_s = 1e9 / best;
+      const double collisions_per_s = (pairs + walls) / total * events_per_s;
       const double bytes = static_cast<double>(gas.memory_bytes()) / static_cast<double>(n);
-      std::printf("%9ld %6.3f %12.1f %14.1f %14.3g %10.0f %8.2f  tests/event %.1f cell %.2f stale %.2f\n", n, eta, best, median, collisions_per_s, bytes, setup, tests/total, cells/total, stale/total);
+      // Growth of the cost per event since the smallest N, next to that of log N.
+      if (n == min_particles) smallest_cost[p] = best;
+      const double cost_ratio = best / smallest_cost[p];
+      const double log_ratio = std::log(static_cast<double>(n)) / std::log(static_cast<double>(min_particles));
+      std::printf("%9ld %6.3f %9.1f %9.1f %11.3g %12.3g %7.1f %7.1f %7.1f %6.2f %6.2f %7.0f\n", n, eta, best, median,
+                  events_per_s, collisions_per_s, 100.0 * (pairs + walls) / total, 100.0 * cells / total, tests, cost_ratio,
+                  log_ratio, bytes);
       csv << n << "," << eta << "," << total << "," << pairs + walls << "," << pairs / total << "," << walls / total << ","
-          << cells / total << "," << stale / total << "," << best << "," << median << "," << collisions_per_s << ","
-          << bytes << "," << setup << "\n";
+          << cells / total << "," << stale / total << "," << tests << "," << best << "," << median << "," << events_per_s << ","
+          << collisions_per_s << "," << cost_ratio << "," << log_ratio << "," << bytes << "," << setup << "\n";
+      std::fflush(stdout);
     }
   }
   if (!compare_path.empty()) compare_time_stepping(compare_path);

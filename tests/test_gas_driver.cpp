@@ -123,6 +123,8 @@ TEST_CASE("event order is exact: the driver's collisions match a brute-force all
     }
     return matched;
   };
+  // The driver re-sorts its storage every 2 N events, so these runs also check that renumbering
+  // changes nothing: the brute force works with the original particle indices throughout.
   CHECK(run(gas_at<3>(8, 0.2, 7)) == 3000);
   CHECK(run(gas_at<2>(9, 0.3, 8)) == 3000);  // hard discs, same driver
 }
@@ -151,4 +153,30 @@ TEST_CASE("the same seed gives the same trajectory, bit for bit; walls at u = 0 
   Matrix3 xd;
   d.positions(xd);
   CHECK(xd != xa);
+}
+
+TEST_CASE("the work per event does not grow with N: N queue entries, a bounded number of candidate pairs", "[gas]") {
+  // Candidate pairs tested per event, after a warm-up of N events, at packing fraction 0.1.
+  auto tests_per_event = [](long n) {
+    auto gas = gas_at<3>(n, 0.1, 21);
+    for (long k = 0; k < n; ++k) gas.process_next();
+    const auto before = gas.tally();
+    for (int k = 0; k < 20000; ++k) gas.process_next();
+    CHECK(gas.queue().size() == n);  // one entry per particle, however many events invalidated
+    return static_cast<double>(gas.tally().pair_tests - before.pair_tests) /
+           static_cast<double>(gas.tally().events() - before.events());
+  };
+  const double small = tests_per_event(1000), large = tests_per_event(8000);
+  INFO("candidate pairs per event: " << small << " at N = 1000, " << large << " at N = 8000");
+  // The driver makes at most HardSphereGas::cells_per_particle = 4 cells per particle, none
+  // narrower than sigma; at this packing (0.19 centres per sigma^3) the first limit binds, so a cell
+  // holds 1/4 centre on average and a full scan of 3^3 = 27 cells about 7 candidates. An event does
+  // at most two full scans (a collision; a crossing scans one layer of 9 cells), so it tests at
+  // most about 14 pairs on average, 21 allowing a factor 1.5 for the occupancy's fluctuations,
+  // whatever N. A scan over all particles would test N.
+  CHECK(small < 21.0);
+  CHECK(large < 21.0);
+  // The same per event at 8 times the particles (within 30 %: the smaller box has more cells on
+  // its boundary, with fewer neighbours, and the count fluctuates by a few per cent).
+  CHECK(large / small == Approx(1.0).margin(0.3));
 }

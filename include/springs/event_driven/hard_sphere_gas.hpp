@@ -115,10 +115,10 @@ class HardSphereGas {
     plans_.assign(static_cast<std::size_t>(n), Plan{});
     // The cells cover the box at the start and are at least one contact distance wide (plus a
     // relative 1e-9 so that round-off never makes them narrower), and there are at most
-    // cells_per_particle of them per particle. Dense gases (packing 0.1 and 0.3) so get cells one
-    // diameter wide, the narrowest allowed, with 0.2-0.6 particles in each; a dilute one gets
-    // about 1/4 particle per cell (benchmarks/gas_events.cpp: more cells mean fewer candidate
-    // pairs per scan but more crossings; see docs/performance.md for the measured trade-off).
+    // cells_per_particle of them per particle. A dense gas (packing 0.3) so gets cells one
+    // diameter wide, the narrowest allowed, with 0.57 centres in each on average; at packing 0.1
+    // and below the second limit binds: 1/4 centre per cell. More cells mean fewer candidate pairs
+    // per scan but more crossings; 4 was the best of 0.5 ... 8 at N = 10^5 (docs/performance.md).
     // Spheres that a growing box lets past the grid stay in its edge cells, which is still correct.
     VectorType lower, upper;
     for (int d = 0; d < Dim; ++d) {
