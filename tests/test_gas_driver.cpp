@@ -123,7 +123,7 @@ TEST_CASE("event order is exact: the driver's collisions match a brute-force all
     }
     return matched;
   };
-  // The driver re-sorts its storage every 2 N events, so these runs also check that renumbering
+  // The driver re-sorts its storage every 8 N events, so these runs also check that renumbering
   // changes nothing: the brute force works with the original particle indices throughout.
   CHECK(run(gas_at<3>(8, 0.2, 7)) == 3000);
   CHECK(run(gas_at<2>(9, 0.3, 8)) == 3000);  // hard discs, same driver

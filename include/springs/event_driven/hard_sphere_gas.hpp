@@ -81,7 +81,7 @@ class HardSphereGas {
   /// The most cells of the cell list per particle (fewer when a cell would be narrower than 2 r).
   static constexpr std::int64_t cells_per_particle = 4;
   /// Events between two re-sorts of the particles' storage by cell, per particle.
-  static constexpr std::int64_t sort_interval_per_particle = 2;
+  static constexpr std::int64_t sort_interval_per_particle = 8;
 
   /// A gas of the spheres in `system` (positions and velocities at time t0, per-particle masses),
   /// each of radius `radius` [m], in `box`. Throws std::invalid_argument when a sphere pokes
