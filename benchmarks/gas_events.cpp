@@ -5,7 +5,7 @@
 // Second, the same gas time-stepped for comparison: drift, reflect at the walls and resolve
 // overlapping approaching pairs found with a cell list, every step. Its pressure is biased by
 // O(dt) (spheres are caught inside walls and each other); the table gives, for N = 1000 at the
-// air's packing fraction, the pressure against dt and the wall time next to the exact method's
+// air's packing fraction, the pressure against dt and the CPU time next to the exact method's
 // over the same simulated time, and the dt (and time) a pressure bias of 1e-3 needs (COMPARISON.csv).
 //
 // Usage: gas_events [RESULTS.csv] [--min-particles N] [--max-particles N] [--events E] [--compare COMPARISON.csv]
@@ -130,7 +130,7 @@ class SteppedGas {
 };
 
 /// Exact and time-stepped pressure of N = 1000 spheres at the air's packing fraction over the same
-/// simulated time, and the wall time of each.
+/// simulated time, and the CPU time of each.
 void compare_time_stepping(const std::string& path) {
   const long n = 1000;
   const double eta = 0.0067, crossings = 10.0, target = 1e-3;
@@ -153,7 +153,7 @@ void compare_time_stepping(const std::string& path) {
   const double ed_seconds = (cpu_seconds() - t0);
   const auto p_ed = experiments::mean_and_error(blocks);
   std::ofstream csv(path);
-  csv << "method,dt_over_crossing_time,steps,pressure,pressure_error,relative_bias,wall_seconds\n";
+  csv << "method,dt_over_crossing_time,steps,pressure,pressure_error,relative_bias,cpu_seconds\n";
   csv << "event-driven,0,0," << p_ed.mean << "," << p_ed.error << ",0," << ed_seconds << "\n";
   std::printf("\nN = %ld, eta = %g, %g box-crossing times: event-driven P = %.6g +- %.2g (%.2g relative), %.3f s\n", n, eta,
               crossings, p_ed.mean, p_ed.error, p_ed.error / p_ed.mean, ed_seconds);
