@@ -40,6 +40,7 @@
 #include <springs/event_driven/box.hpp>
 #include <springs/event_driven/cell_list.hpp>
 #include <springs/event_driven/event_queue.hpp>
+#include <springs/event_driven/permutation.hpp>
 #include <springs/event_driven/hard_sphere_gas.hpp>
 #include <springs/experiments/gas.hpp>
 #include <springs/scenes/net.hpp>
