@@ -5,23 +5,29 @@
 // Second, the same gas time-stepped for comparison: drift, reflect at the walls and resolve
 // overlapping approaching pairs found with a cell list, every step. Its pressure is biased by
 // O(dt) (spheres are caught inside walls and each other); the table gives, for N = 1000 at the
-// air's packing fraction, the pressure against dt and the wall time next to the exact method's
+// air's packing fraction, the pressure against dt and the CPU time next to the exact method's
 // over the same simulated time, and the dt (and time) a pressure bias of 1e-3 needs (COMPARISON.csv).
 //
-// Usage: gas_events [RESULTS.csv] [--max-particles N] [--events E] [--compare COMPARISON.csv]
+// Usage: gas_events [RESULTS.csv] [--min-particles N] [--max-particles N] [--events E] [--compare COMPARISON.csv]
+//   --min-particles N  smallest N (default 100), the reference of the cost ratios
 //   --max-particles N  largest N (default 1000000; the smoke test uses 1000)
 //   --events E         events timed per configuration after a warm-up of N events
 //                      (default 2000000), in 5 repetitions; the table gives the best and the median.
+// Columns: cost per event (CPU time), events and collisions (pair + wall) per second, the share of
+// collisions and of cell crossings among the events, candidate pairs tested per event, the cost per
+// event over that at the smallest N next to ln N / ln N_min (growth no faster than log N keeps the
+// first at or below the second), and the driver's memory per particle.
 // Units: a box of side 1, k T = m = 1 (unit thermal speed); the cost does not depend on units.
 
 #include <springs/event_driven/hard_sphere_gas.hpp>
 #include <springs/experiments/gas.hpp>
 
 #include <algorithm>
-#include <chrono>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -31,8 +37,15 @@ using namespace springs::event_driven;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+/// CPU time of this process [s]: on a machine shared with other jobs, wall time counts their
+/// share of the cores too; CPU time counts only this benchmark's (caches are still shared).
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 constexpr int repetitions = 5;
+constexpr std::array<double, 3> packings{0.001, 0.1, 0.3};
 
 /// N unit-mass spheres in the unit cube at packing fraction eta of the centre box (k T = 1).
 HardSphereGas<3> make_gas(long n, double eta) {
@@ -117,7 +130,7 @@ class SteppedGas {
 };
 
 /// Exact and time-stepped pressure of N = 1000 spheres at the air's packing fraction over the same
-/// simulated time, and the wall time of each.
+/// simulated time, and the CPU time of each.
 void compare_time_stepping(const std::string& path) {
   const long n = 1000;
   const double eta = 0.0067, crossings = 10.0, target = 1e-3;
@@ -129,7 +142,7 @@ void compare_time_stepping(const std::string& path) {
   // Exact: the pressure in 20 blocks, for its standard error.
   std::vector<double> blocks;
   double before = 0.0;
-  const auto t0 = Clock::now();
+  const auto t0 = cpu_seconds();
   for (int b = 1; b <= 20; ++b) {
     ed.advance_to(t_sim * b / 20.0);
     double impulse = 0.0;
@@ -137,10 +150,10 @@ void compare_time_stepping(const std::string& path) {
     blocks.push_back((impulse - before) / (t_sim / 20.0 * area));
     before = impulse;
   }
-  const double ed_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double ed_seconds = (cpu_seconds() - t0);
   const auto p_ed = experiments::mean_and_error(blocks);
   std::ofstream csv(path);
-  csv << "method,dt_over_crossing_time,steps,pressure,pressure_error,relative_bias,wall_seconds\n";
+  csv << "method,dt_over_crossing_time,steps,pressure,pressure_error,relative_bias,cpu_seconds\n";
   csv << "event-driven,0,0," << p_ed.mean << "," << p_ed.error << ",0," << ed_seconds << "\n";
   std::printf("\nN = %ld, eta = %g, %g box-crossing times: event-driven P = %.6g +- %.2g (%.2g relative), %.3f s\n", n, eta,
               crossings, p_ed.mean, p_ed.error, p_ed.error / p_ed.mean, ed_seconds);
@@ -153,9 +166,9 @@ void compare_time_stepping(const std::string& path) {
     SteppedGas ts(start, r);
     const double dt = f * lc;
     const long steps = static_cast<long>(std::llround(t_sim / dt));
-    const auto s0 = Clock::now();
+    const auto s0 = cpu_seconds();
     for (long k = 0; k < steps; ++k) ts.step(dt);
-    const double seconds = std::chrono::duration<double>(Clock::now() - s0).count();
+    const double seconds = (cpu_seconds() - s0);
     const double p = ts.impulse() / (static_cast<double>(steps) * dt * area);
     const double bias = p / p_ed.mean - 1;
     std::printf("%22g %10ld %14.6g %12.3g %10.3f %9.1fx\n", f, steps, p, bias, seconds, seconds / ed_seconds);
@@ -177,13 +190,15 @@ void compare_time_stepping(const std::string& path) {
 
 int main(int argc, char** argv) {
   std::string csv_path = "gas_events.csv";
-  long max_particles = 1000000;
+  long max_particles = 1000000, min_particles = 100;
   long events = 2000000;
   std::string compare_path;
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
     if (a == "--max-particles" && k + 1 < argc) {
       max_particles = std::atol(argv[++k]);
+    } else if (a == "--min-particles" && k + 1 < argc) {
+      min_particles = std::atol(argv[++k]);
     } else if (a == "--events" && k + 1 < argc) {
       events = std::atol(argv[++k]);
     } else if (a == "--compare" && k + 1 < argc) {
@@ -196,22 +211,28 @@ int main(int argc, char** argv) {
     }
   }
   std::ofstream csv(csv_path);
-  csv << "particles,packing_fraction,events,collisions,pair_share,wall_share,cell_share,stale_share,"
-         "ns_per_event_best,ns_per_event_median,collisions_per_second_best,bytes_per_particle,setup_seconds\n";
-  std::printf("%9s %6s %12s %14s %14s %10s %8s\n", "N", "eta", "ns/event", "(median)", "collisions/s", "bytes/part", "setup s");
-  for (long n = 100; n <= max_particles; n *= 10) {
-    for (const double eta : {0.001, 0.1, 0.3}) {
-      const auto t0 = Clock::now();
+  csv << "particles,packing_fraction,events,collisions,pair_share,wall_share,cell_share,stale_share,pair_tests_per_event,"
+         "ns_per_event_best,ns_per_event_median,events_per_second_best,collisions_per_second_best,"
+         "cost_ratio_to_smallest,log_ratio_to_smallest,bytes_per_particle,setup_seconds\n";
+  std::printf("CPU time of this process (the machine may be shared: caches are); best and median of %d repetitions\n",
+              repetitions);
+  std::printf("%9s %6s %9s %9s %11s %12s %7s %7s %7s %6s %6s %7s\n", "N", "eta", "ns/event", "(median)", "events/s",
+              "collisions/s", "coll %", "cell %", "tests", "cost", "log", "B/part");
+  std::array<double, 3> smallest_cost{};  // ns per event at the smallest N, per packing fraction
+  for (long n = min_particles; n <= max_particles; n *= 10) {
+    for (std::size_t p = 0; p < packings.size(); ++p) {
+      const double eta = packings[p];
+      const auto t0 = cpu_seconds();
       auto gas = make_gas(n, eta);
-      const double setup = std::chrono::duration<double>(Clock::now() - t0).count();
+      const double setup = (cpu_seconds() - t0);
       for (long k = 0; k < n; ++k) gas.process_next();  // warm-up: leave the lattice behind
       std::vector<double> ns;
       const auto before = gas.tally();
       const long per_rep = std::max(1L, events / repetitions);
       for (int rep = 0; rep < repetitions; ++rep) {
-        const auto s = Clock::now();
+        const auto s = cpu_seconds();
         for (long k = 0; k < per_rep; ++k) gas.process_next();
-        ns.push_back(1e9 * std::chrono::duration<double>(Clock::now() - s).count() / static_cast<double>(per_rep));
+        ns.push_back(1e9 * (cpu_seconds() - s) / static_cast<double>(per_rep));
       }
       const auto& after = gas.tally();
       const double total = static_cast<double>(after.events() - before.events());
@@ -219,16 +240,25 @@ int main(int argc, char** argv) {
       const double walls = static_cast<double>(after.wall_collisions - before.wall_collisions);
       const double cells = static_cast<double>(after.cell_crossings - before.cell_crossings);
       const double stale = static_cast<double>(after.stale_events - before.stale_events);
+      const double tests = static_cast<double>(after.pair_tests - before.pair_tests) / total;
       std::vector<double> sorted = ns;
       std::sort(sorted.begin(), sorted.end());
       const double best = sorted.front(), median = sorted[sorted.size() / 2];
       // Collisions (pair + wall) per second at the best repetition's cost per event.
-      const double collisions_per_s = (pairs + walls) / total * 1e9 / best;
+      const double events_per_s = 1e9 / best;
+      const double collisions_per_s = (pairs + walls) / total * events_per_s;
       const double bytes = static_cast<double>(gas.memory_bytes()) / static_cast<double>(n);
-      std::printf("%9ld %6.3f %12.1f %14.1f %14.3g %10.0f %8.2f\n", n, eta, best, median, collisions_per_s, bytes, setup);
+      // Growth of the cost per event since the smallest N, next to that of log N.
+      if (n == min_particles) smallest_cost[p] = best;
+      const double cost_ratio = best / smallest_cost[p];
+      const double log_ratio = std::log(static_cast<double>(n)) / std::log(static_cast<double>(min_particles));
+      std::printf("%9ld %6.3f %9.1f %9.1f %11.3g %12.3g %7.1f %7.1f %7.1f %6.2f %6.2f %7.0f\n", n, eta, best, median,
+                  events_per_s, collisions_per_s, 100.0 * (pairs + walls) / total, 100.0 * cells / total, tests, cost_ratio,
+                  log_ratio, bytes);
       csv << n << "," << eta << "," << total << "," << pairs + walls << "," << pairs / total << "," << walls / total << ","
-          << cells / total << "," << stale / total << "," << best << "," << median << "," << collisions_per_s << ","
-          << bytes << "," << setup << "\n";
+          << cells / total << "," << stale / total << "," << tests << "," << best << "," << median << "," << events_per_s << ","
+          << collisions_per_s << "," << cost_ratio << "," << log_ratio << "," << bytes << "," << setup << "\n";
+      std::fflush(stdout);
     }
   }
   if (!compare_path.empty()) compare_time_stepping(compare_path);
