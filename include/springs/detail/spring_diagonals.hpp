@@ -4,10 +4,9 @@
 /// banded sparse matrices), so that the force kernel reads and writes contiguous rows instead of
 /// gathering and scattering through indices.
 
+#include <springs/detail/spring_pack.hpp>
 #include <springs/spring_list.hpp>
 #include <springs/types.hpp>
-
-#include <Eigen/Core>
 
 #include <algorithm>
 #include <map>
@@ -22,15 +21,16 @@ namespace springs::detail {
 /// (4 in 2D, 13 in 3D) and few holes (its edges), so its springs fit this form; build() declines
 /// a list that does not fit.
 ///
-/// The kernel on this form, for one diagonal (SoA chunks, so the arithmetic vectorises):
-///   r_j = x_a - x_{a+delta},  rdot_j = v_a - v_{a+delta},           a = begin + j,
-///   c_j = -[ ks_j (1 - L_j/|r_j|) + kd_j (rdot_j . r_j)/|r_j|^2 ],   F_j = c_j r_j   (Eq. 5,
+/// The kernel on this form (accumulate below), two slots of one diagonal at a time in one pack
+/// of two doubles (SSE2: packed square root and divide), everything in registers:
+///   r = x_a - x_{a+delta},  rdot = v_a - v_{a+delta},                     a = begin + j,
+///   c = (ks L |r| - kd rdot . r)/|r|^2 - ks,   F = c r                    (Eq. 5,
 ///   f_ab = -[ks (|r| - L) + kd (rdot . r)/|r|] r/|r| = c r),
-/// then each particle i gathers, diagonal by diagonal in a fixed order,
-///   f_i += F_{i - begin} - F_{i - delta - begin}
-/// (each term where its slot exists). Threads split the particles into ranges; no two write the
-/// same row of f, and every row sums the same terms in the same order whatever the split: the
-/// same bits for any number of threads.
+///   f_a += F,  f_{a+delta} -= F,
+/// over precomputed runs of slots without holes, chunk by chunk of first particles (all
+/// diagonals of a chunk before the next, so x, v and f stay in cache). Threads split the rows of
+/// f into ranges on the chunk grid; each writes only its rows, and every row sums the same terms
+/// in the same order whatever the split: the same bits for any number of threads.
 struct SpringDiagonals {
   struct Diagonal {
     Index delta = 0;                       ///< b - a of its springs
@@ -148,52 +148,43 @@ struct SpringDiagonals {
   }
 
   /// Particles per chunk: every diagonal is evaluated for one chunk of first particles before
-  /// the next chunk, so x and v are read from memory once per step, not once per diagonal.
-  static constexpr int chunk = 256;
+  /// the next chunk, so x, v and f are read from memory once per step, not once per diagonal.
+  /// Chunks lie on a grid of multiples of `chunk` from particle 0 whatever the thread split.
+  static constexpr Index chunk = 256;
 
-  /// The springs of every diagonal whose first particle is in [c0, c1), c1 - c0 <= chunk: per
-  /// diagonal one loop for the separations, |r|^2 and rdot . r (the compiler vectorises it), then
-  ///   c = (ks L |r| - kd rdot . r) / |r|^2 - ks   (= the c above, with one square root and one
-  ///                                                 divide per slot, one Eigen expression);
-  /// then sink(g, a0, n, c, r) with the first particle a0 of the n slots. A hole gets |r|^2 = 1
-  /// before the divide (so it never divides by zero) and c = 0 after it.
-  template <int Dim, class Sink>
-  void compute_chunk(Index c0, Index c1, const double* x, const double* v, Sink&& sink) const {
-    using Lane = Eigen::Array<double, chunk, 1>;
-    Lane r[Dim], length2, rate, c;
-    for (const Diagonal& g : diagonals) {
-      const Index a0 = std::max(c0, g.begin), a1 = std::min(c1, g.end);
-      if (a0 >= a1) continue;
-      const int n = static_cast<int>(a1 - a0);
-      const double* xa = x + a0 * Dim;
-      const double* xb = xa + g.delta * Dim;
-      const double* va = v + a0 * Dim;
-      const double* vb = va + g.delta * Dim;
-      for (int j = 0; j < n; ++j) {
-        double l2 = 0.0, dot = 0.0;
-        for (int d = 0; d < Dim; ++d) {
-          const double rd = xa[j * Dim + d] - xb[j * Dim + d];
-          r[d][j] = rd;
-          l2 += rd * rd;
-          dot += rd * (va[j * Dim + d] - vb[j * Dim + d]);
+  /// A run of consecutive slots [begin, end) of one diagonal, within one chunk and without
+  /// holes: the unit the kernel loops over, two slots at a time.
+  struct Run {
+    Index begin = 0, end = 0;
+    std::size_t diagonal = 0;
+  };
+  std::vector<Run> runs;          ///< by chunk, then diagonal, then slot
+  std::vector<std::size_t> chunk_runs;  ///< chunk c's runs are [chunk_runs[c], chunk_runs[c + 1])
+
+  /// Derives the runs (set-up work done once, not per step or per diagonal and chunk) and
+  /// max_delta.
+  void prepare() {
+    max_delta = 0;
+    for (const Diagonal& g : diagonals) max_delta = std::max(max_delta, g.delta);
+    const Index n = static_cast<Index>(particle_count) - 1;
+    const Index chunks = (n + chunk - 1) / chunk;
+    runs.clear();
+    chunk_runs.assign(static_cast<std::size_t>(chunks) + 1, 0);
+    for (Index c = 0; c < chunks; ++c) {
+      const Index c0 = c * chunk, c1 = std::min(c0 + chunk, n);
+      for (std::size_t index = 0; index < diagonals.size(); ++index) {
+        const Diagonal& g = diagonals[index];
+        Index a = std::max(c0, g.begin);
+        const Index a1 = std::min(c1, g.end);
+        auto hole = std::lower_bound(g.holes.begin(), g.holes.end(), a);
+        while (a < a1) {
+          const Index stop = hole != g.holes.end() && *hole < a1 ? *hole : a1;
+          if (stop > a) runs.push_back(Run{a, stop, index});
+          a = stop + 1;
+          if (hole != g.holes.end() && *hole == stop) ++hole;
         }
-        length2[j] = l2;
-        rate[j] = dot;
       }
-      const auto first_hole = std::lower_bound(g.holes.begin(), g.holes.end(), a0);
-      auto last_hole = first_hole;
-      while (last_hole != g.holes.end() && *last_hole < a1) length2[static_cast<int>(*last_hole++ - a0)] = 1.0;
-      // Fixed-size lanes written through head(n): no allocation, vectorised with a tail.
-      if (g.uniform) {
-        c.head(n) = (g.ks_u * g.rest_u * length2.head(n).sqrt() - g.kd_u * rate.head(n)) / length2.head(n) - g.ks_u;
-      } else {
-        const auto slot = static_cast<std::size_t>(a0 - g.begin);
-        const Eigen::Map<const Eigen::ArrayXd> rest(g.rest.data() + slot, n), ks(g.ks.data() + slot, n),
-            kd(g.kd.data() + slot, n);
-        c.head(n) = (ks * rest * length2.head(n).sqrt() - kd * rate.head(n)) / length2.head(n) - ks;
-      }
-      for (auto h = first_hole; h != last_hole; ++h) c[static_cast<int>(*h - a0)] = 0.0;
-      sink(g, a0, n, c, r);
+      chunk_runs[static_cast<std::size_t>(c) + 1] = runs.size();
     }
   }
 
@@ -202,77 +193,161 @@ struct SpringDiagonals {
     void operator()(Index, Index) const {}
   };
 
-  /// Particles [lo, hi) of f: f_i += sum over diagonals, in order, of F_{i} - F_{i - delta}
-  /// (each where its slot exists). F is kept in `ring`, a window of `window` first particles per
-  /// diagonal (see prepare): chunk by chunk the slots of the chunk are computed and its particles
-  /// gathered while their F is still in cache. The window must also hold the slots up to
-  /// max_delta before lo, so they are computed first (a thread recomputes the few slots that the
-  /// previous thread's range computes too: the same bits).
+  /// Rows [lo, hi) of f (lo a multiple of `chunk`, hi one or n) receive their springs:
+  ///   for each chunk in order, each diagonal in order, each slot a of it in order:
+  ///     f_a += F_a, f_{a+delta} -= F_a   (each where the row is in [lo, hi)),
+  /// F_a = c r of the spring from a to a + delta (Eq. 5 as above, two slots per pack). Every
+  /// spring goes through the same compiled code in the same lane whatever the thread split, and
+  /// each row sums its terms in that one order, so any split gives the same bits. The chunks
+  /// before lo (back to lo - max_delta - 1) are walked for the springs that end in [lo, hi);
+  /// pairs that end before lo are skipped unread, so a thread reads x and v only in
+  /// [lo - max_delta - 1, hi + max_delta].
   ///
-  /// Hooks for a step fused with this pass (see integrators/leapfrog.hpp): before(c0, c1) runs
-  /// before the slots of chunk [c0, c1) are computed, after(c0, c1) once its particles have
-  /// their force. The chunks of [lo, hi) start at lo and take `chunk` particles each.
-  template <int Dim, class Before = NoHook, class After = NoHook>
-  void accumulate(const double* x, const double* v, double* f, Index lo, Index hi, double* ring, Before&& before = {},
+  /// Hooks for a step fused with this pass (SpringForce::fused_leapfrog_step): before(c0, c1)
+  /// runs before the springs of chunk [c0, c1) of [lo, hi) (which read and write rows up to
+  /// c1 + max_delta), after(c0, c1) once the rows of the chunk have all their terms.
+  template <int Dim, class Pack = SpringPack, class Before = NoHook, class After = NoHook>
+  void accumulate(const double* x, const double* v, double* f, Index lo, Index hi, Before&& before = {},
                   After&& after = {}) const {
-    const Index mask = window - 1;
-    const std::size_t stride = static_cast<std::size_t>(window) * Dim;  // per diagonal
-    auto store = [&](const Diagonal& g, Index a0, int n, const auto& c, const auto& r) {
-      double* base = ring + static_cast<std::size_t>(&g - diagonals.data()) * stride;
-      for (int j0 = 0; j0 < n;) {  // two contiguous runs where the window wraps
-        const Index pos = (a0 + j0) & mask;
-        const int run = static_cast<int>(std::min<Index>(n - j0, window - pos));
-        double* out = base + pos * Dim;
-        for (int j = 0; j < run; ++j) {
-          for (int d = 0; d < Dim; ++d) out[j * Dim + d] = c[j0 + j] * r[d][j0 + j];
-        }
-        j0 += run;
-      }
-    };
-    // f_i += F_{i - shift} (Subtract: -=) for i in [i0, i1), reading the window with wrap-around.
-    auto add = [&](auto subtract, double* fi, const double* base, Index i0, Index i1, Index shift) {
-      for (Index i = i0; i < i1;) {
-        const Index pos = (i - shift) & mask;
-        const Index run = std::min<Index>(i1 - i, window - pos);
-        const double* __restrict in = base + pos * Dim;  // the window and f never overlap
-        double* __restrict out = fi + i * Dim;
-        if constexpr (decltype(subtract)::value) {
-          for (Index j = 0; j < run * Dim; ++j) out[j] -= in[j];
+    if (hi <= lo) return;
+    const Index first = std::max<Index>(0, lo - max_delta - 1) / chunk;
+    for (Index c = first; c * chunk < hi; ++c) {
+      const Index c0 = c * chunk, c1 = std::min(c0 + chunk, hi);
+      const bool own = c0 >= lo;
+      if (own) before(c0, c1);
+      for (std::size_t k = chunk_runs[static_cast<std::size_t>(c)]; k < chunk_runs[static_cast<std::size_t>(c) + 1]; ++k) {
+        const Run& run = runs[k];
+        const Diagonal& g = diagonals[run.diagonal];
+        if (!g.uniform) {
+          springs_of_run<Dim, Pack, false, true>(g, run, x, v, f, lo, hi);
+        } else if (g.kd_u != 0.0) {
+          springs_of_run<Dim, Pack, true, true>(g, run, x, v, f, lo, hi);
         } else {
-          for (Index j = 0; j < run * Dim; ++j) out[j] += in[j];
+          springs_of_run<Dim, Pack, true, false>(g, run, x, v, f, lo, hi);
         }
-        i += run;
       }
-    };
-    for (Index c0 = std::max<Index>(0, lo - max_delta); c0 < lo; c0 += chunk) {
-      compute_chunk<Dim>(c0, std::min<Index>(c0 + chunk, lo), x, v, store);
+      if (own) after(c0, c1);
     }
-    for (Index c0 = lo; c0 < hi; c0 += chunk) {
-      const Index c1 = std::min<Index>(c0 + chunk, hi);
-      before(c0, c1);
-      compute_chunk<Dim>(c0, c1, x, v, store);
-      for (const Diagonal& g : diagonals) {
-        const double* base = ring + static_cast<std::size_t>(&g - diagonals.data()) * stride;
-        add(std::false_type{}, f, base, std::max(c0, g.begin), std::min(c1, g.end), 0);
-        add(std::true_type{}, f, base, std::max(c0, g.begin + g.delta), std::min(c1, g.end + g.delta), g.delta);
-      }
-      after(c0, c1);
-    }
-  }
-
-  /// Sizes the window: a power of two of at least max_delta + chunk first particles, so that
-  /// the slots a chunk's particles read (back to max_delta before it) are still there. Returns the
-  /// doubles of ring scratch one thread needs.
-  std::size_t prepare() {
-    max_delta = 0;
-    for (const Diagonal& g : diagonals) max_delta = std::max(max_delta, g.delta);
-    window = 1;
-    while (window < max_delta + chunk) window *= 2;
-    return diagonals.size() * static_cast<std::size_t>(window) * static_cast<std::size_t>(dimension);
   }
 
   Index max_delta = 0;  ///< largest delta of the diagonals
-  Index window = 0;     ///< first particles held per diagonal in the ring, a power of two
+
+ private:
+  /// The component lanes of r = p - q for the particles at p, p + Dim (pair) or at p alone
+  /// (Single: both lanes the same particle): out[d] = [r_d of slot a, r_d of slot a + 1].
+  template <int Dim, class Pack, bool Single>
+  static void differences(const double* p, const double* q, Pack out[Dim]) {
+    if constexpr (Dim == 2) {
+      const Pack d0 = Pack::load(p) - Pack::load(q);
+      const Pack d1 = Single ? d0 : Pack::load(p + 2) - Pack::load(q + 2);
+      out[0] = Pack::low(d0, d1);
+      out[1] = Pack::high(d0, d1);
+    } else if constexpr (Single) {
+      const Pack d0 = Pack::load(p) - Pack::load(q);  // [x y]
+      out[0] = Pack::low(d0, d0);
+      out[1] = Pack::high(d0, d0);
+      out[2] = Pack::broadcast(p[2]) - Pack::broadcast(q[2]);
+    } else {
+      const Pack d0 = Pack::load(p) - Pack::load(q);          // [x0 y0]
+      const Pack d1 = Pack::load(p + 2) - Pack::load(q + 2);  // [z0 x1]
+      const Pack d2 = Pack::load(p + 4) - Pack::load(q + 4);  // [y1 z1]
+      out[0] = Pack::mix(d0, d1);
+      out[1] = Pack::cross(d0, d2);
+      out[2] = Pack::mix(d1, d2);
+    }
+  }
+
+  /// f_a += F (sign +1) or f_a -= F at the rows of slots a, a + 1 (a alone when Single), from
+  /// the component lanes F[d]; the same additions as writing lane by lane.
+  template <int Dim, class Pack, bool Single, bool Add>
+  static void scatter(double* out, const Pack F[Dim]) {
+    auto apply = [](double* p, Pack value) {
+      const Pack now = Pack::load(p);
+      (Add ? now + value : now - value).store(p);
+    };
+    if constexpr (Single) {
+      const Pack row = Pack::low(F[0], F[1]);
+      apply(out, row);
+      if constexpr (Dim == 3) out[2] = Add ? out[2] + F[2].lane0() : out[2] - F[2].lane0();
+    } else if constexpr (Dim == 2) {
+      apply(out, Pack::low(F[0], F[1]));
+      apply(out + 2, Pack::high(F[0], F[1]));
+    } else {
+      apply(out, Pack::low(F[0], F[1]));
+      apply(out + 2, Pack::mix(F[2], F[0]));
+      apply(out + 4, Pack::high(F[1], F[2]));
+    }
+  }
+
+  /// The springs of one run, two slots per step and a last single slot when the run is odd:
+  /// Eq. (5) as c = (ks L |r| - kd rdot . r)/|r|^2 - ks, F = c r (one packed square root and
+  /// one packed divide per two springs). Uniform: the diagonal's shared parameters; Damped:
+  /// kd != 0 (else v is not read: (ks L |r| - 0)/|r|^2 is the same number).
+  template <int Dim, class Pack, bool Uniform, bool Damped>
+  void springs_of_run(const Diagonal& g, const Run& run, const double* x, const double* v, double* f, Index lo,
+                      Index hi) const {
+    const Index delta = g.delta;
+    Pack ks = Pack::broadcast(g.ks_u), ksl = Pack::broadcast(g.ks_u * g.rest_u), kd = Pack::broadcast(g.kd_u);
+    auto pair = [&](Index a, auto single) {
+      constexpr bool Single = decltype(single)::value;
+      if constexpr (!Uniform) {
+        const auto j = static_cast<std::size_t>(a - g.begin);
+        if constexpr (Single) {
+          ks = Pack::broadcast(g.ks[j]);
+          ksl = ks * Pack::broadcast(g.rest[j]);
+          kd = Pack::broadcast(g.kd[j]);
+        } else {
+          ks = Pack::load(g.ks.data() + j);
+          ksl = ks * Pack::load(g.rest.data() + j);
+          kd = Pack::load(g.kd.data() + j);
+        }
+      }
+      Pack r[Dim];
+      differences<Dim, Pack, Single>(x + a * Dim, x + (a + delta) * Dim, r);
+      Pack length2 = r[0] * r[0];
+      for (int d = 1; d < Dim; ++d) length2 = length2 + r[d] * r[d];
+      Pack numerator = ksl * sqrt(length2);
+      if constexpr (Damped) {
+        Pack w[Dim];
+        differences<Dim, Pack, Single>(v + a * Dim, v + (a + delta) * Dim, w);
+        Pack rate = r[0] * w[0];
+        for (int d = 1; d < Dim; ++d) rate = rate + r[d] * w[d];
+        numerator = numerator - kd * rate;
+      }
+      const Pack c = numerator / length2 - ks;
+      Pack F[Dim];
+      for (int d = 0; d < Dim; ++d) F[d] = c * r[d];
+      const Index b = a + delta, last = Single ? a : a + 1;
+      if (a >= lo && last + delta < hi) {  // every row of the pair is this range's
+        scatter<Dim, Pack, Single, true>(f + a * Dim, F);
+        scatter<Dim, Pack, Single, false>(f + b * Dim, F);
+        return;
+      }
+      // At the edge of the range: lane by lane, only the rows in [lo, hi), in the same order.
+      double lanes[2][Dim];
+      for (int d = 0; d < Dim; ++d) {
+        lanes[0][d] = F[d].lane0();
+        lanes[1][d] = F[d].lane1();
+      }
+      const int count = Single ? 1 : 2;
+      for (int l = 0; l < count; ++l) {
+        if (a + l >= lo && a + l < hi) {
+          for (int d = 0; d < Dim; ++d) f[(a + l) * Dim + d] += lanes[l][d];
+        }
+      }
+      for (int l = 0; l < count; ++l) {
+        if (b + l >= lo && b + l < hi) {
+          for (int d = 0; d < Dim; ++d) f[(b + l) * Dim + d] -= lanes[l][d];
+        }
+      }
+    };
+    Index a = run.begin;
+    for (; a + 2 <= run.end; a += 2) {
+      if (a + 1 + delta < lo) continue;  // ends before the range: not read
+      pair(a, std::false_type{});
+    }
+    if (a < run.end && a + delta >= lo) pair(a, std::true_type{});
+  }
 };
 
 }  // namespace springs::detail

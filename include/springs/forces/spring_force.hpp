@@ -168,8 +168,7 @@ struct SpringPartition {
 struct SpringForceCache {
   SpringPartition partition;
   SpringDiagonals diagonals;
-  std::vector<double> rings;     ///< per thread, the diagonal kernel's force window
-  std::size_t ring_stride = 0;   ///< doubles of window per thread; 0 until the diagonals are prepared
+  bool prepared = false;  ///< diagonals.prepare() has run for the current diagonals
   std::unique_ptr<ThreadPool> pool;
 
   SpringForceCache() = default;
@@ -177,8 +176,7 @@ struct SpringForceCache {
   SpringForceCache& operator=(const SpringForceCache&) {
     partition = SpringPartition{};
     diagonals = SpringDiagonals{};
-    rings.clear();
-    ring_stride = 0;
+    prepared = false;
     pool.reset();
     return *this;
   }
@@ -223,7 +221,7 @@ struct SpringForce {
   /// Forgets everything derived from `springs` (rebuilt on the next accumulate()).
   void refresh() const {
     cache.diagonals = detail::SpringDiagonals{};
-    cache.ring_stride = 0;
+    cache.prepared = false;
     cache.partition = detail::SpringPartition{};
   }
 
@@ -262,13 +260,14 @@ struct SpringForce {
 
   /// One leap-frog step, Eqs. (32)-(33), fused with the force evaluation that ends it, for a
   /// system whose forces are these springs and (WithGravity) gravity g along -y, in one sweep
-  /// over memory: chunk by chunk of particles, the kick v += dt M^-1 f and drift x += dt v run
-  /// max_delta particles ahead of the spring pass, which then sets f = springs (- m g e_y) of
-  /// the chunk. Every slot reads particles that have moved already and every particle is kicked
-  /// before its force is overwritten. The same arithmetic, in the same order, as the unfused
-  /// step (kick, drift, f = 0, springs, gravity): the same bits (tests/test_fused_step.cpp).
-  /// Threads: phase 1 moves the first and last max_delta particles of each thread's range (the
-  /// ones its neighbours' springs read), phase 2 runs the sweep over each range.
+  /// over memory: chunk by chunk of particles, the kick v += dt M^-1 f, the drift x += dt v and
+  /// the reset f = 0 run max_delta + 1 particles ahead of the spring pass, and once a chunk's
+  /// rows have all their spring terms, f -= m g e_y on them. Every spring reads particles that
+  /// have moved already and every particle is kicked before its force is reset. The same
+  /// arithmetic, in the same order, as the unfused step (kick, drift, f = 0, springs, gravity):
+  /// the same bits (tests/test_fused_step.cpp).
+  /// Threads: phase 1 moves the first and last max_delta + 1 particles of each thread's range
+  /// (the ones its neighbours' springs read), phase 2 runs the sweep over each range.
   /// Returns false, having done nothing, when the springs do not take the diagonal kernel.
   template <bool WithGravity, int Dim>
   bool fused_leapfrog_step(ParticleSystem<Dim>& s, double dt, double g) const {
@@ -276,9 +275,9 @@ struct SpringForce {
     if (!prepare_diagonals<Dim>()) return false;
     const detail::SpringDiagonals& diag = cache.diagonals;
     const Index n = s.size();
-    const Index reach = diag.max_delta;
+    const Index reach = diag.max_delta + 1;
     int parts = active_threads();
-    while (parts > 1 && n / parts < 2 * reach) --parts;  // the edges of a range must not overlap
+    while (parts > 1 && !ranges_hold(n, parts, 2 * reach)) --parts;  // the edges of a range must not overlap
     double* x = s.x.data();
     double* v = s.v.data();
     double* f = s.f.data();
@@ -289,41 +288,40 @@ struct SpringForce {
         for (int d = 0; d < Dim; ++d) {
           v[i * Dim + d] += dt * (inverse_mass[i] * f[i * Dim + d]);  // Eq. (32)
           x[i * Dim + d] += dt * v[i * Dim + d];                        // Eq. (33)
+          f[i * Dim + d] = 0.0;
         }
       }
     };
     // The spring pass over [lo, hi), moving [moved, move_end) ahead of it.
-    auto sweep = [&](Index lo, Index hi, Index moved, Index move_end, double* ring) {
-      auto before = [&](Index c0, Index c1) {
+    auto sweep = [&](Index lo, Index hi, Index moved, Index move_end) {
+      auto before = [&](Index, Index c1) {
         const Index want = std::min(c1 + reach, move_end);
         if (want > moved) {
           move(moved, want);
           moved = want;
         }
-        std::fill(f + c0 * Dim, f + c1 * Dim, 0.0);
       };
       auto after = [&](Index c0, Index c1) {
         if constexpr (WithGravity) {
           for (Index i = c0; i < c1; ++i) f[i * Dim + 1] -= g * mass[i];
         }
       };
-      diag.accumulate<Dim>(x, v, f, lo, hi, ring, before, after);
+      diag.accumulate<Dim>(x, v, f, lo, hi, before, after);
     };
     if (parts == 1) {
-      sweep(0, n, 0, n, cache.rings.data());
+      sweep(0, n, 0, n);
       return true;
     }
     detail::ThreadPool& pool = pool_of(parts);
-    const auto count = static_cast<Index>(parts);
     auto edges = [&](int t) {
-      const Index lo = n * t / count, hi = n * (t + 1) / count;
+      const Index lo = range_bound(n, t, parts), hi = range_bound(n, t + 1, parts);
       move(lo, lo + reach);
       move(hi - reach, hi);
     };
     pool.run(edges);
     auto middle = [&](int t) {
-      const Index lo = n * t / count, hi = n * (t + 1) / count;
-      sweep(lo, hi, lo + reach, hi - reach, cache.rings.data() + cache.ring_stride * static_cast<std::size_t>(t));
+      const Index lo = range_bound(n, t, parts), hi = range_bound(n, t + 1, parts);
+      sweep(lo, hi, lo + reach, hi - reach);
     };
     pool.run(middle);
     return true;
@@ -348,22 +346,35 @@ struct SpringForce {
   }
 
  private:
-  /// The diagonal kernel: every diagonal's F over its slots, then each particle's gather; with
-  /// threads > 1 both passes are split into equal ranges, one per thread, with a barrier between.
-  /// Builds the diagonal form when the list or Dim changed and sizes a force window per thread
-  /// (for `threads`, so a change of active_threads() allocates nothing). False when the list does
-  /// not take the diagonal kernel.
+  /// Builds the diagonal form when the list or Dim changed, and its runs. False when the list
+  /// does not take the diagonal kernel.
   template <int Dim>
   bool prepare_diagonals() const {
     auto& diag = cache.diagonals;
     if (!diag.built_for(springs, Dim)) {
       diag = detail::SpringDiagonals::build(springs, Dim);
-      cache.ring_stride = 0;
+      cache.prepared = false;
     }
     if (!diag.usable()) return false;
-    const auto parts = static_cast<std::size_t>(std::max(threads, 1));
-    if (cache.ring_stride == 0) cache.ring_stride = diag.prepare();
-    if (cache.rings.size() != cache.ring_stride * parts) cache.rings.assign(cache.ring_stride * parts, 0.0);
+    if (!cache.prepared) {
+      diag.prepare();
+      cache.prepared = true;
+    }
+    return true;
+  }
+
+  /// Start of thread t's rows of n in a split into `parts` ranges on the kernel's chunk grid.
+  static Index range_bound(Index n, int t, int parts) {
+    if (t >= parts) return n;
+    const Index chunk = detail::SpringDiagonals::chunk;
+    return n * t / parts / chunk * chunk;
+  }
+
+  /// Every range of the split holds at least `rows` rows.
+  static bool ranges_hold(Index n, int parts, Index rows) {
+    for (int t = 0; t < parts; ++t) {
+      if (range_bound(n, t + 1, parts) - range_bound(n, t, parts) < rows) return false;
+    }
     return true;
   }
 
@@ -373,6 +384,8 @@ struct SpringForce {
     return *cache.pool;
   }
 
+  /// The diagonal kernel; with threads the rows are split into ranges on its chunk grid, one
+  /// per thread (detail::SpringDiagonals::accumulate).
   template <int Dim>
   void accumulate_diagonals(const ParticleSystem<Dim>& s, Matrix<Dim>& f) const {
     const auto& diag = cache.diagonals;
@@ -381,14 +394,10 @@ struct SpringForce {
     const Index n = s.size();
     const int parts = active_threads();
     if (parts == 1) {
-      diag.accumulate<Dim>(x, v, f.data(), 0, n, cache.rings.data());
+      diag.accumulate<Dim>(x, v, f.data(), 0, n);
       return;
     }
-    const auto count = static_cast<Index>(parts);
-    auto block = [&](int t) {
-      diag.accumulate<Dim>(x, v, f.data(), n * t / count, n * (t + 1) / count,
-                           cache.rings.data() + cache.ring_stride * static_cast<std::size_t>(t));
-    };
+    auto block = [&](int t) { diag.accumulate<Dim>(x, v, f.data(), range_bound(n, t, parts), range_bound(n, t + 1, parts)); };
     pool_of(parts).run(block);
   }
 
