@@ -6,11 +6,12 @@
 // kick + drift + force-reset loop), and the machine's limits: the STREAM triad bandwidth and
 // the cost of the square root and divide each spring needs.
 //
-// Usage: throughput [RESULTS.csv] [--max-side N] [--seconds S]
+// Usage: throughput [RESULTS.csv] [--max-side N] [--seconds S] [--lattice L]
 //   --max-side N  largest 2D lattice side (default 1000; the smoke test uses 32); 3D lattices
 //                 up to a side of N / 10
 //   --seconds S   measuring time per configuration (default 1.0), split into 7 repetitions;
 //                 the table reports the best and the median repetition.
+//   --lattice L   only the lattice named L (e.g. 8x4, 1000x1000, 22x22x22)
 // Prints a table and writes one CSV row per (lattice, threads, kernel) to RESULTS.csv. Kernels:
 // force (SpringForce::accumulate), step (LeapFrog::step, fused), plain (the loop below), auto:N
 // (the step with SpringForce's own thread choice, N threads).
@@ -269,16 +270,19 @@ int main(int argc, char** argv) {
   std::string csv_path;
   long max_side = 1000;
   double seconds = 1.0;
+  std::string only;  // empty: every lattice
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--max-side" && i + 1 < argc) {
       max_side = std::atol(argv[++i]);
     } else if (arg == "--seconds" && i + 1 < argc) {
       seconds = std::atof(argv[++i]);
+    } else if (arg == "--lattice" && i + 1 < argc) {
+      only = argv[++i];
     } else if (!arg.empty() && arg[0] != '-') {
       csv_path = arg;
     } else {
-      std::fprintf(stderr, "usage: throughput [RESULTS.csv] [--max-side N] [--seconds S]\n");
+      std::fprintf(stderr, "usage: throughput [RESULTS.csv] [--max-side N] [--seconds S] [--lattice L]\n");
       return 2;
     }
   }
@@ -307,10 +311,12 @@ int main(int argc, char** argv) {
 
   for (const auto& shape : {std::array<long, 2>{8, 4}, std::array<long, 2>{32, 32}, std::array<long, 2>{100, 100},
                             std::array<long, 2>{316, 316}, std::array<long, 2>{1000, 1000}}) {
+    if (!only.empty() && only != shape_name(shape.data(), 2)) continue;
     if (shape[0] <= max_side) measure<2>(shape, limits, seconds, csv);
   }
   for (const auto& shape : {std::array<long, 3>{8, 4, 4}, std::array<long, 3>{22, 22, 22},
                             std::array<long, 3>{100, 100, 100}}) {
+    if (!only.empty() && only != shape_name(shape.data(), 3)) continue;
     if (shape[0] == 8 || shape[0] * 10 <= max_side) measure<3>(shape, limits, seconds, csv);
   }
   return 0;

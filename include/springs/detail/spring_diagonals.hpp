@@ -161,8 +161,19 @@ struct SpringDiagonals {
   std::vector<Run> runs;          ///< by chunk, then diagonal, then slot
   std::vector<std::size_t> chunk_runs;  ///< chunk c's runs are [chunk_runs[c], chunk_runs[c + 1])
 
-  /// Derives the runs (set-up work done once, not per step or per diagonal and chunk) and
-  /// max_delta.
+  /// The small-system path (all particles in one chunk, e.g. the ex3 and ex4 objects): every
+  /// spring listed with its parameters, two per entry, so the kernel is one loop without runs,
+  /// per-diagonal set-up or odd tails (only the last entry may hold one spring).
+  struct SlotPair {
+    double ks[2], ksl[2], kd[2];  ///< ks, ks L, kd of the two springs
+    Index a[2], b[2];             ///< their particles' first doubles in x, v, f (index times Dim)
+  };
+  std::vector<SlotPair> pairs;  ///< empty unless the system fits one chunk
+  bool pairs_single = false;    ///< the last entry holds one spring (lane 1 repeats lane 0)
+  bool pairs_damped = false;    ///< some spring has kd != 0
+
+  /// Derives the runs and the small-system pairs (set-up work done once, not per step or per
+  /// diagonal and chunk) and max_delta.
   void prepare() {
     max_delta = 0;
     for (const Diagonal& g : diagonals) max_delta = std::max(max_delta, g.delta);
@@ -185,6 +196,37 @@ struct SpringDiagonals {
         }
       }
       chunk_runs[static_cast<std::size_t>(c) + 1] = runs.size();
+    }
+    pairs.clear();
+    pairs_single = pairs_damped = false;
+    if (chunks != 1) return;
+    std::size_t count = 0;
+    for (const Run& run : runs) {
+      const Diagonal& g = diagonals[run.diagonal];
+      for (Index a = run.begin; a < run.end; ++a) {
+        const auto j = static_cast<std::size_t>(a - g.begin);
+        const double ks = g.uniform ? g.ks_u : g.ks[j], rest = g.uniform ? g.rest_u : g.rest[j];
+        const double kd = g.uniform ? g.kd_u : g.kd[j];
+        const std::size_t lane = count % 2;
+        if (lane == 0) pairs.emplace_back();
+        SlotPair& p = pairs.back();
+        p.ks[lane] = ks;
+        p.ksl[lane] = ks * rest;
+        p.kd[lane] = kd;
+        p.a[lane] = a * dimension;
+        p.b[lane] = (a + g.delta) * dimension;
+        pairs_damped = pairs_damped || kd != 0.0;
+        ++count;
+      }
+    }
+    if (count % 2 == 1) {
+      SlotPair& p = pairs.back();
+      p.ks[1] = p.ks[0];
+      p.ksl[1] = p.ksl[0];
+      p.kd[1] = p.kd[0];
+      p.a[1] = p.a[0];
+      p.b[1] = p.b[0];
+      pairs_single = true;
     }
   }
 
@@ -210,6 +252,16 @@ struct SpringDiagonals {
   void accumulate(const double* x, const double* v, double* f, Index lo, Index hi, Before&& before = {},
                   After&& after = {}) const {
     if (hi <= lo) return;
+    if (!pairs.empty()) {  // one chunk: the split puts every row in one range, [0, n)
+      before(lo, hi);
+      if (pairs_damped) {
+        springs_of_pairs<Dim, Pack, true>(x, v, f);
+      } else {
+        springs_of_pairs<Dim, Pack, false>(x, v, f);
+      }
+      after(lo, hi);
+      return;
+    }
     const Index first = std::max<Index>(0, lo - max_delta - 1) / chunk;
     for (Index c = first; c * chunk < hi; ++c) {
       const Index c0 = c * chunk, c1 = std::min(c0 + chunk, hi);
@@ -233,6 +285,69 @@ struct SpringDiagonals {
   Index max_delta = 0;  ///< largest delta of the diagonals
 
  private:
+  /// F = c r for the two springs in the lanes of r (separations) and w (relative velocities):
+  /// Eq. (5) as c = (ks L |r| - kd rdot . r)/|r|^2 - ks (one packed square root and one packed
+  /// divide per two springs). Damped: kd != 0 somewhere (else w is not read: (ks L |r| - 0)/|r|^2
+  /// is the same number).
+  template <int Dim, class Pack, bool Damped>
+  static void spring_forces(const Pack r[Dim], const Pack w[Dim], Pack ks, Pack ksl, Pack kd, Pack F[Dim]) {
+    Pack length2 = r[0] * r[0];
+    for (int d = 1; d < Dim; ++d) length2 = length2 + r[d] * r[d];
+    Pack numerator = ksl * sqrt(length2);
+    if constexpr (Damped) {
+      Pack rate = r[0] * w[0];
+      for (int d = 1; d < Dim; ++d) rate = rate + r[d] * w[d];
+      numerator = numerator - kd * rate;
+    }
+    const Pack c = numerator / length2 - ks;
+    for (int d = 0; d < Dim; ++d) F[d] = c * r[d];
+  }
+
+  /// The component lanes of p_a - p_b for the two springs (a[0], b[0]) and (a[1], b[1]), given
+  /// as offsets of their rows in p.
+  template <int Dim, class Pack>
+  static void gathered_differences(const double* p, Index a0, Index a1, Index b0, Index b1, Pack out[Dim]) {
+    const Pack d0 = Pack::load(p + a0) - Pack::load(p + b0);  // [x y] of lane 0
+    const Pack d1 = Pack::load(p + a1) - Pack::load(p + b1);  // [x y] of lane 1
+    out[0] = Pack::low(d0, d1);
+    out[1] = Pack::high(d0, d1);
+    if constexpr (Dim == 3) out[2] = Pack::set(p[a0 + 2], p[a1 + 2]) - Pack::set(p[b0 + 2], p[b1 + 2]);
+  }
+
+  /// f += F (Add) or f -= F of lane l's spring at the row starting at f[offset].
+  template <int Dim, class Pack, bool Add>
+  static void add_row(double* f, Index offset, const Pack F[Dim], int l) {
+    double* out = f + offset;
+    const Pack value = l == 0 ? Pack::low(F[0], F[1]) : Pack::high(F[0], F[1]);
+    const Pack now = Pack::load(out);
+    (Add ? now + value : now - value).store(out);
+    if constexpr (Dim == 3) {
+      const double z = l == 0 ? F[2].lane0() : F[2].lane1();
+      out[2] = Add ? out[2] + z : out[2] - z;
+    }
+  }
+
+  /// The small-system path: every spring of `pairs`, rows in the order a0, a1, b0, b1 per entry.
+  template <int Dim, class Pack, bool Damped>
+  void springs_of_pairs(const double* x, const double* v, double* __restrict f) const {
+    const SlotPair* const list = pairs.data();
+    const std::size_t full = pairs.size() - (pairs_single ? 1 : 0);
+    for (std::size_t k = 0; k <= full; ++k) {
+      if (k == full && !pairs_single) break;
+      const SlotPair& p = list[k];
+      const Index a0 = p.a[0], a1 = p.a[1], b0 = p.b[0], b1 = p.b[1];  // before any store
+      const Pack ks = Pack::load(p.ks), ksl = Pack::load(p.ksl), kd = Pack::load(p.kd);
+      Pack r[Dim], w[Dim], F[Dim];
+      gathered_differences<Dim, Pack>(x, a0, a1, b0, b1, r);
+      if constexpr (Damped) gathered_differences<Dim, Pack>(v, a0, a1, b0, b1, w);
+      spring_forces<Dim, Pack, Damped>(r, w, ks, ksl, kd, F);
+      add_row<Dim, Pack, true>(f, a0, F, 0);
+      if (k < full) add_row<Dim, Pack, true>(f, a1, F, 1);
+      add_row<Dim, Pack, false>(f, b0, F, 0);
+      if (k < full) add_row<Dim, Pack, false>(f, b1, F, 1);
+    }
+  }
+
   /// The component lanes of r = p - q for the particles at p, p + Dim (pair) or at p alone
   /// (Single: both lanes the same particle): out[d] = [r_d of slot a, r_d of slot a + 1].
   template <int Dim, class Pack, bool Single>
@@ -279,74 +394,93 @@ struct SpringDiagonals {
     }
   }
 
-  /// The springs of one run, two slots per step and a last single slot when the run is odd:
-  /// Eq. (5) as c = (ks L |r| - kd rdot . r)/|r|^2 - ks, F = c r (one packed square root and
-  /// one packed divide per two springs). Uniform: the diagonal's shared parameters; Damped:
-  /// kd != 0 (else v is not read: (ks L |r| - 0)/|r|^2 is the same number).
+  /// The springs of one run, two slots per step and a last single slot when the run is odd
+  /// (spring_forces). Uniform: the diagonal's shared parameters; Damped: kd != 0.
   template <int Dim, class Pack, bool Uniform, bool Damped>
-  void springs_of_run(const Diagonal& g, const Run& run, const double* x, const double* v, double* f, Index lo,
-                      Index hi) const {
-    const Index delta = g.delta;
+  static void springs_of_run(const Diagonal& g, const Run& run, const double* x, const double* v, double* f, Index lo,
+                             Index hi) {
+    // Locals, not members: the pack stores may alias any memory, so members would be reloaded.
+    const Index delta = g.delta, begin = g.begin;
+    const double* const ks_of = g.ks.data();
+    const double* const rest_of = g.rest.data();
+    const double* const kd_of = g.kd.data();
     Pack ks = Pack::broadcast(g.ks_u), ksl = Pack::broadcast(g.ks_u * g.rest_u), kd = Pack::broadcast(g.kd_u);
-    auto pair = [&](Index a, auto single) {
-      constexpr bool Single = decltype(single)::value;
+    auto parameters = [&](Index a, auto single) {
       if constexpr (!Uniform) {
-        const auto j = static_cast<std::size_t>(a - g.begin);
-        if constexpr (Single) {
-          ks = Pack::broadcast(g.ks[j]);
-          ksl = ks * Pack::broadcast(g.rest[j]);
-          kd = Pack::broadcast(g.kd[j]);
+        const auto j = static_cast<std::size_t>(a - begin);
+        if constexpr (decltype(single)::value) {
+          ks = Pack::broadcast(ks_of[j]);
+          ksl = ks * Pack::broadcast(rest_of[j]);
+          kd = Pack::broadcast(kd_of[j]);
         } else {
-          ks = Pack::load(g.ks.data() + j);
-          ksl = ks * Pack::load(g.rest.data() + j);
-          kd = Pack::load(g.kd.data() + j);
-        }
-      }
-      Pack r[Dim];
-      differences<Dim, Pack, Single>(x + a * Dim, x + (a + delta) * Dim, r);
-      Pack length2 = r[0] * r[0];
-      for (int d = 1; d < Dim; ++d) length2 = length2 + r[d] * r[d];
-      Pack numerator = ksl * sqrt(length2);
-      if constexpr (Damped) {
-        Pack w[Dim];
-        differences<Dim, Pack, Single>(v + a * Dim, v + (a + delta) * Dim, w);
-        Pack rate = r[0] * w[0];
-        for (int d = 1; d < Dim; ++d) rate = rate + r[d] * w[d];
-        numerator = numerator - kd * rate;
-      }
-      const Pack c = numerator / length2 - ks;
-      Pack F[Dim];
-      for (int d = 0; d < Dim; ++d) F[d] = c * r[d];
-      const Index b = a + delta, last = Single ? a : a + 1;
-      if (a >= lo && last + delta < hi) {  // every row of the pair is this range's
-        scatter<Dim, Pack, Single, true>(f + a * Dim, F);
-        scatter<Dim, Pack, Single, false>(f + b * Dim, F);
-        return;
-      }
-      // At the edge of the range: lane by lane, only the rows in [lo, hi), in the same order.
-      double lanes[2][Dim];
-      for (int d = 0; d < Dim; ++d) {
-        lanes[0][d] = F[d].lane0();
-        lanes[1][d] = F[d].lane1();
-      }
-      const int count = Single ? 1 : 2;
-      for (int l = 0; l < count; ++l) {
-        if (a + l >= lo && a + l < hi) {
-          for (int d = 0; d < Dim; ++d) f[(a + l) * Dim + d] += lanes[l][d];
-        }
-      }
-      for (int l = 0; l < count; ++l) {
-        if (b + l >= lo && b + l < hi) {
-          for (int d = 0; d < Dim; ++d) f[(b + l) * Dim + d] -= lanes[l][d];
+          ks = Pack::load(ks_of + j);
+          ksl = ks * Pack::load(rest_of + j);
+          kd = Pack::load(kd_of + j);
         }
       }
     };
-    Index a = run.begin;
-    for (; a + 2 <= run.end; a += 2) {
-      if (a + 1 + delta < lo) continue;  // ends before the range: not read
-      pair(a, std::false_type{});
+    // Pair k holds slots a = run.begin + 2k and a + 1. Pairs [fast_begin, fast_end) have all
+    // their rows in [lo, hi) (every pair, on one thread); the others go through the edge code.
+    const Index start = run.begin, count = (run.end - run.begin) / 2;
+    const Index fast_begin = std::clamp<Index>(lo > start ? (lo - start + 1) / 2 : 0, 0, count);
+    const Index room = hi - 1 - delta - start;  // pair k is fast while 2k < room
+    const Index fast_end = std::clamp<Index>(room > 0 ? (room + 1) / 2 : 0, fast_begin, count);
+    auto edge = [&](Index k) {
+      const Index a = start + 2 * k;
+      if (a + 1 + delta < lo) return;  // ends before the range: not read
+      parameters(a, std::false_type{});
+      pair_of_run<Dim, Pack, Damped, false>(a, delta, x, v, f, lo, hi, ks, ksl, kd);
+    };
+    for (Index k = 0; k < fast_begin; ++k) edge(k);
+    for (Index k = fast_begin; k < fast_end; ++k) {
+      const Index a = start + 2 * k;
+      parameters(a, std::false_type{});
+      Pack r[Dim], w[Dim], F[Dim];
+      differences<Dim, Pack, false>(x + a * Dim, x + (a + delta) * Dim, r);
+      if constexpr (Damped) differences<Dim, Pack, false>(v + a * Dim, v + (a + delta) * Dim, w);
+      spring_forces<Dim, Pack, Damped>(r, w, ks, ksl, kd, F);
+      scatter<Dim, Pack, false, true>(f + a * Dim, F);
+      scatter<Dim, Pack, false, false>(f + (a + delta) * Dim, F);
     }
-    if (a < run.end && a + delta >= lo) pair(a, std::true_type{});
+    for (Index k = fast_end; k < count; ++k) edge(k);
+    const Index a = start + 2 * count;
+    if (a < run.end && a + delta >= lo) {
+      parameters(a, std::true_type{});
+      pair_of_run<Dim, Pack, Damped, true>(a, delta, x, v, f, lo, hi, ks, ksl, kd);
+    }
+  }
+
+  /// Slots a, a + 1 (a alone when Single) of a diagonal: their forces onto the rows in [lo, hi).
+  template <int Dim, class Pack, bool Damped, bool Single>
+  static void pair_of_run(Index a, Index delta, const double* x, const double* v, double* f, Index lo, Index hi,
+                          Pack ks, Pack ksl, Pack kd) {
+    Pack r[Dim], w[Dim], F[Dim];
+    differences<Dim, Pack, Single>(x + a * Dim, x + (a + delta) * Dim, r);
+    if constexpr (Damped) differences<Dim, Pack, Single>(v + a * Dim, v + (a + delta) * Dim, w);
+    spring_forces<Dim, Pack, Damped>(r, w, ks, ksl, kd, F);
+    const Index b = a + delta, last = Single ? a : a + 1;
+    if (a >= lo && last + delta < hi) {  // every row of the pair is this range's
+      scatter<Dim, Pack, Single, true>(f + a * Dim, F);
+      scatter<Dim, Pack, Single, false>(f + b * Dim, F);
+      return;
+    }
+    // At the edge of the range: lane by lane, only the rows in [lo, hi), in the same order.
+    double lanes[2][Dim];
+    for (int d = 0; d < Dim; ++d) {
+      lanes[0][d] = F[d].lane0();
+      lanes[1][d] = F[d].lane1();
+    }
+    const int count = Single ? 1 : 2;
+    for (int l = 0; l < count; ++l) {
+      if (a + l >= lo && a + l < hi) {
+        for (int d = 0; d < Dim; ++d) f[(a + l) * Dim + d] += lanes[l][d];
+      }
+    }
+    for (int l = 0; l < count; ++l) {
+      if (b + l >= lo && b + l < hi) {
+        for (int d = 0; d < Dim; ++d) f[(b + l) * Dim + d] -= lanes[l][d];
+      }
+    }
   }
 };
 

@@ -21,6 +21,7 @@ struct ScalarPack {
 
   static ScalarPack load(const double* p) { return {p[0], p[1]}; }
   static ScalarPack broadcast(double s) { return {s, s}; }
+  static ScalarPack set(double lane0, double lane1) { return {lane0, lane1}; }
   void store(double* p) const {
     p[0] = l0;
     p[1] = l1;
@@ -46,6 +47,7 @@ struct SsePack {
 
   static SsePack load(const double* p) { return {_mm_loadu_pd(p)}; }
   static SsePack broadcast(double s) { return {_mm_set1_pd(s)}; }
+  static SsePack set(double lane0, double lane1) { return {_mm_set_pd(lane1, lane0)}; }
   void store(double* p) const { _mm_storeu_pd(p, v); }
   double lane0() const { return _mm_cvtsd_f64(v); }
   double lane1() const { return _mm_cvtsd_f64(_mm_unpackhi_pd(v, v)); }

@@ -3,6 +3,7 @@
 /// The damped spring force of Eq. (5), accumulated over a CSR SpringList, optionally on threads.
 
 #include <springs/detail/spring_diagonals.hpp>
+#include <springs/detail/spring_pack.hpp>
 #include <springs/detail/thread_pool.hpp>
 #include <springs/energies.hpp>
 #include <springs/particle_system.hpp>
@@ -283,12 +284,28 @@ struct SpringForce {
     double* f = s.f.data();
     const double* inverse_mass = s.inverse_mass.data();
     const double* mass = s.mass.data();
+    // Eqs. (32)-(33) and f = 0 per particle, [x y] in one pack (the same operations per
+    // component as the unfused Eigen passes: v += dt (m^-1 f), x += dt v).
+    using Pack = detail::SpringPack;
     auto move = [=](Index p0, Index p1) {
+      // Locals, not the closure's members: the pack stores may alias any memory.
+      double* const xs = x;
+      double* const vs = v;
+      double* const fs = f;
+      const double* const im = inverse_mass;
+      const Pack step = Pack::broadcast(dt), zero = Pack::broadcast(0.0);
       for (Index i = p0; i < p1; ++i) {
-        for (int d = 0; d < Dim; ++d) {
-          v[i * Dim + d] += dt * (inverse_mass[i] * f[i * Dim + d]);  // Eq. (32)
-          x[i * Dim + d] += dt * v[i * Dim + d];                        // Eq. (33)
-          f[i * Dim + d] = 0.0;
+        double* xi = xs + i * Dim;
+        double* vi = vs + i * Dim;
+        double* fi = fs + i * Dim;
+        const Pack vxy = Pack::load(vi) + step * (Pack::broadcast(im[i]) * Pack::load(fi));  // Eq. (32)
+        vxy.store(vi);
+        (Pack::load(xi) + step * vxy).store(xi);  // Eq. (33)
+        zero.store(fi);
+        if constexpr (Dim == 3) {
+          vi[2] += dt * (im[i] * fi[2]);
+          xi[2] += dt * vi[2];
+          fi[2] = 0.0;
         }
       }
     };
