@@ -162,15 +162,20 @@ struct SpringDiagonals {
   std::vector<std::size_t> chunk_runs;  ///< chunk c's runs are [chunk_runs[c], chunk_runs[c + 1])
 
   /// The small-system path (all particles in one chunk, e.g. the ex3 and ex4 objects): every
-  /// spring listed with its parameters, two per entry, so the kernel is one loop without runs,
-  /// per-diagonal set-up or odd tails (only the last entry may hold one spring).
+  /// spring listed with its parameters, two per entry, so the kernel is one loop without runs or
+  /// per-diagonal set-up. Entries [0, shared_pairs) hold two springs of the same first particle
+  /// (its row is read and written once for both); the rest pair the leftovers, and the last may
+  /// hold one spring (lane 1 repeats lane 0).
   struct SlotPair {
     double ks[2], ksl[2], kd[2];  ///< ks, ks L, kd of the two springs
     Index a[2], b[2];             ///< their particles' first doubles in x, v, f (index times Dim)
   };
-  std::vector<SlotPair> pairs;  ///< empty unless the system fits one chunk
-  bool pairs_single = false;    ///< the last entry holds one spring (lane 1 repeats lane 0)
-  bool pairs_damped = false;    ///< some spring has kd != 0
+  std::vector<SlotPair> pairs;   ///< empty unless the system fits one chunk
+  std::size_t shared_pairs = 0;  ///< entries whose two springs share a
+  bool pairs_single = false;     ///< the last entry holds one spring
+  bool pairs_damped = false;     ///< some spring has kd != 0
+  bool pairs_same_k = false;     ///< every spring has ks = pairs_ks and kd = pairs_kd (only L varies)
+  double pairs_ks = 0.0, pairs_kd = 0.0;
 
   /// Derives the runs and the small-system pairs (set-up work done once, not per step or per
   /// diagonal and chunk) and max_delta.
@@ -198,34 +203,45 @@ struct SpringDiagonals {
       chunk_runs[static_cast<std::size_t>(c) + 1] = runs.size();
     }
     pairs.clear();
-    pairs_single = pairs_damped = false;
+    shared_pairs = 0;
+    pairs_single = pairs_damped = pairs_same_k = false;
     if (chunks != 1) return;
-    std::size_t count = 0;
+    struct Slot {
+      Index a, b;
+      double ks, ksl, kd;
+    };
+    std::vector<Slot> slots;
     for (const Run& run : runs) {
       const Diagonal& g = diagonals[run.diagonal];
       for (Index a = run.begin; a < run.end; ++a) {
         const auto j = static_cast<std::size_t>(a - g.begin);
         const double ks = g.uniform ? g.ks_u : g.ks[j], rest = g.uniform ? g.rest_u : g.rest[j];
         const double kd = g.uniform ? g.kd_u : g.kd[j];
-        const std::size_t lane = count % 2;
-        if (lane == 0) pairs.emplace_back();
-        SlotPair& p = pairs.back();
-        p.ks[lane] = ks;
-        p.ksl[lane] = ks * rest;
-        p.kd[lane] = kd;
-        p.a[lane] = a * dimension;
-        p.b[lane] = (a + g.delta) * dimension;
+        slots.push_back(Slot{a * dimension, (a + g.delta) * dimension, ks, ks * rest, kd});
         pairs_damped = pairs_damped || kd != 0.0;
-        ++count;
       }
     }
-    if (count % 2 == 1) {
-      SlotPair& p = pairs.back();
-      p.ks[1] = p.ks[0];
-      p.ksl[1] = p.ksl[0];
-      p.kd[1] = p.kd[0];
-      p.a[1] = p.a[0];
-      p.b[1] = p.b[0];
+    std::stable_sort(slots.begin(), slots.end(), [](const Slot& p, const Slot& q) { return p.a < q.a; });
+    auto add = [&](const Slot& s0, const Slot& s1) {
+      pairs.push_back(SlotPair{{s0.ks, s1.ks}, {s0.ksl, s1.ksl}, {s0.kd, s1.kd}, {s0.a, s1.a}, {s0.b, s1.b}});
+    };
+    std::vector<Slot> leftovers;
+    for (std::size_t k = 0; k < slots.size();) {
+      std::size_t end = k;
+      while (end < slots.size() && slots[end].a == slots[k].a) ++end;
+      for (; k + 1 < end; k += 2) add(slots[k], slots[k + 1]);
+      if (k < end) leftovers.push_back(slots[k++]);
+    }
+    shared_pairs = pairs.size();
+    pairs_same_k = !slots.empty();
+    for (const Slot& slot : slots) pairs_same_k = pairs_same_k && slot.ks == slots[0].ks && slot.kd == slots[0].kd;
+    if (pairs_same_k) {
+      pairs_ks = slots[0].ks;
+      pairs_kd = slots[0].kd;
+    }
+    for (std::size_t k = 0; k + 1 < leftovers.size(); k += 2) add(leftovers[k], leftovers[k + 1]);
+    if (leftovers.size() % 2 == 1) {
+      add(leftovers.back(), leftovers.back());
       pairs_single = true;
     }
   }
@@ -254,10 +270,14 @@ struct SpringDiagonals {
     if (hi <= lo) return;
     if (!pairs.empty()) {  // one chunk: the split puts every row in one range, [0, n)
       before(lo, hi);
-      if (pairs_damped) {
-        springs_of_pairs<Dim, Pack, true>(x, v, f);
+      if (pairs_same_k) {
+        if (pairs_damped) {
+          springs_of_pairs<Dim, Pack, true, true>(x, v, f);
+        } else {
+          springs_of_pairs<Dim, Pack, false, true>(x, v, f);
+        }
       } else {
-        springs_of_pairs<Dim, Pack, false>(x, v, f);
+        springs_of_pairs<Dim, Pack, true, false>(x, v, f);
       }
       after(lo, hi);
       return;
@@ -314,6 +334,14 @@ struct SpringDiagonals {
     if constexpr (Dim == 3) out[2] = Pack::set(p[a0 + 2], p[a1 + 2]) - Pack::set(p[b0 + 2], p[b1 + 2]);
   }
 
+  /// f += F_0 + F_1 (both lanes' springs) at the row starting at f[offset].
+  template <int Dim, class Pack>
+  static void add_rows(double* f, Index offset, const Pack F[Dim]) {
+    double* out = f + offset;
+    (Pack::load(out) + (Pack::low(F[0], F[1]) + Pack::high(F[0], F[1]))).store(out);
+    if constexpr (Dim == 3) out[2] = out[2] + (F[2].lane0() + F[2].lane1());
+  }
+
   /// f += F (Add) or f -= F of lane l's spring at the row starting at f[offset].
   template <int Dim, class Pack, bool Add>
   static void add_row(double* f, Index offset, const Pack F[Dim], int l) {
@@ -327,24 +355,46 @@ struct SpringDiagonals {
     }
   }
 
-  /// The small-system path: every spring of `pairs`, rows in the order a0, a1, b0, b1 per entry.
-  template <int Dim, class Pack, bool Damped>
+  /// The small-system path: every spring of `pairs`; per entry the rows a0 (with a1), b0, b1.
+  /// SameK: ks and kd from pairs_ks, pairs_kd (the same numbers as the entries hold).
+  template <int Dim, class Pack, bool Damped, bool SameK>
   void springs_of_pairs(const double* x, const double* v, double* __restrict f) const {
     const SlotPair* const list = pairs.data();
-    const std::size_t full = pairs.size() - (pairs_single ? 1 : 0);
-    for (std::size_t k = 0; k <= full; ++k) {
-      if (k == full && !pairs_single) break;
-      const SlotPair& p = list[k];
-      const Index a0 = p.a[0], a1 = p.a[1], b0 = p.b[0], b1 = p.b[1];  // before any store
-      const Pack ks = Pack::load(p.ks), ksl = Pack::load(p.ksl), kd = Pack::load(p.kd);
-      Pack r[Dim], w[Dim], F[Dim];
+    const std::size_t shared = shared_pairs, full = pairs.size() - (pairs_single ? 1 : 0);
+    const Pack ks_all = Pack::broadcast(pairs_ks), kd_all = Pack::broadcast(pairs_kd);
+    auto forces = [x, v, ks_all, kd_all](const SlotPair& p, Index a0, Index a1, Index b0, Index b1, Pack F[Dim]) {
+      Pack r[Dim], w[Dim];
       gathered_differences<Dim, Pack>(x, a0, a1, b0, b1, r);
       if constexpr (Damped) gathered_differences<Dim, Pack>(v, a0, a1, b0, b1, w);
-      spring_forces<Dim, Pack, Damped>(r, w, ks, ksl, kd, F);
-      add_row<Dim, Pack, true>(f, a0, F, 0);
-      if (k < full) add_row<Dim, Pack, true>(f, a1, F, 1);
+      const Pack ks = SameK ? ks_all : Pack::load(p.ks), kd = SameK ? kd_all : Pack::load(p.kd);
+      spring_forces<Dim, Pack, Damped>(r, w, ks, Pack::load(p.ksl), kd, F);
+    };
+    for (std::size_t k = 0; k < shared; ++k) {
+      const SlotPair& p = list[k];
+      const Index a = p.a[0], b0 = p.b[0], b1 = p.b[1];  // before any store
+      Pack F[Dim];
+      forces(p, a, a, b0, b1, F);
+      add_rows<Dim, Pack>(f, a, F);
       add_row<Dim, Pack, false>(f, b0, F, 0);
-      if (k < full) add_row<Dim, Pack, false>(f, b1, F, 1);
+      add_row<Dim, Pack, false>(f, b1, F, 1);
+    }
+    for (std::size_t k = shared; k < full; ++k) {
+      const SlotPair& p = list[k];
+      const Index a0 = p.a[0], a1 = p.a[1], b0 = p.b[0], b1 = p.b[1];
+      Pack F[Dim];
+      forces(p, a0, a1, b0, b1, F);
+      add_row<Dim, Pack, true>(f, a0, F, 0);
+      add_row<Dim, Pack, true>(f, a1, F, 1);
+      add_row<Dim, Pack, false>(f, b0, F, 0);
+      add_row<Dim, Pack, false>(f, b1, F, 1);
+    }
+    if (pairs_single) {
+      const SlotPair& p = list[full];
+      const Index a = p.a[0], b = p.b[0];
+      Pack F[Dim];
+      forces(p, a, a, b, b, F);
+      add_row<Dim, Pack, true>(f, a, F, 0);
+      add_row<Dim, Pack, false>(f, b, F, 0);
     }
   }
 
@@ -372,8 +422,8 @@ struct SpringDiagonals {
     }
   }
 
-  /// f_a += F (sign +1) or f_a -= F at the rows of slots a, a + 1 (a alone when Single), from
-  /// the component lanes F[d]; the same additions as writing lane by lane.
+  /// f_a += F (Add) or f_a -= F at the rows of slots a, a + 1 (a alone when Single), from the
+  /// component lanes F[d]; the same additions as writing lane by lane.
   template <int Dim, class Pack, bool Single, bool Add>
   static void scatter(double* out, const Pack F[Dim]) {
     auto apply = [](double* p, Pack value) {
