@@ -30,14 +30,16 @@ Matrix<Dim> reference_forces(const ParticleSystem<Dim>& s, const std::vector<Spr
   return f;
 }
 
-/// A lattice of `counts` with each particle moved by up to 0.2 L and given a random velocity.
+/// A lattice of `counts` with each particle moved by up to 0.2 L and given a random velocity;
+/// `mixed`: ks varies per spring (else every spring has ks = 100 and the given kd).
 template <int Dim>
 std::pair<ParticleSystem<Dim>, std::vector<Spring>> perturbed_lattice(const std::array<long, Dim>& counts,
-                                                                       std::uint64_t seed) {
+                                                                       std::uint64_t seed, bool mixed = true,
+                                                                       double kd = 0.7) {
   scenes::LatticeDefinition<Dim> d;
   d.counts = counts;
   d.ks = 100.0;
-  d.kd = 0.7;
+  d.kd = kd;
   const auto lattice = scenes::make_lattice(d);
   std::mt19937_64 gen(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -49,7 +51,9 @@ std::pair<ParticleSystem<Dim>, std::vector<Spring>> perturbed_lattice(const std:
     }
   }
   auto springs = lattice.springs;
-  for (auto& sp : springs) sp.ks *= 1.0 + 0.5 * u(gen);  // non-uniform parameters
+  if (mixed) {
+    for (auto& sp : springs) sp.ks *= 1.0 + 0.5 * u(gen);  // non-uniform parameters
+  }
   return {s, springs};
 }
 
@@ -179,4 +183,67 @@ TEST_CASE("spring threads follow the list size", "[spring_kernel]") {
   CHECK(force.active_threads() == 4);  // 0: always the cap
   force.threads = 1;
   CHECK(force.active_threads() == 1);
+}
+
+TEST_CASE("spring kernel equals the Eq. 5 reference on uniform lattices, damped and undamped", "[spring_kernel]") {
+  // Uniform diagonals (shared ks, L, kd) and kd = 0 take their own specialisations, in the
+  // small-system path (one chunk: 8 x 4, 2 x 3 x 4) and in the runs (the larger ones).
+  for (double kd : {0.7, 0.0}) {
+    INFO("kd = " << kd);
+    for (auto counts : {std::array<long, 2>{8, 4}, std::array<long, 2>{37, 23}}) {
+      const auto [s, springs] = perturbed_lattice<2>(counts, 13, false, kd);
+      check_kernel(s, springs);
+    }
+    for (auto counts : {std::array<long, 3>{2, 3, 4}, std::array<long, 3>{11, 9, 13}}) {
+      const auto [s, springs] = perturbed_lattice<3>(counts, 17, false, kd);
+      check_kernel(s, springs);
+    }
+  }
+}
+
+namespace {
+
+/// The diagonal kernel with the portable pack and with the SIMD pack: the same bits (the same
+/// IEEE operations in the same order; no FMA contraction in this build), on rows [lo, hi).
+template <int Dim>
+void check_packs(const ParticleSystem<Dim>& s, const std::vector<Spring>& springs, bool small) {
+  auto diagonals = detail::SpringDiagonals::build(SpringList::build(s.size(), springs), Dim);
+  REQUIRE(diagonals.usable());
+  diagonals.prepare();
+  CHECK(diagonals.pairs.empty() == !small);  // the path under test
+  const Index n = s.size();
+  const Index chunk = detail::SpringDiagonals::chunk;
+  for (auto [lo, hi] : {std::pair<Index, Index>{0, n}, std::pair<Index, Index>{small ? 0 : chunk, n}}) {
+    Matrix<Dim> portable = Matrix<Dim>::Constant(n, Dim, 0.5), simd = portable;
+    diagonals.template accumulate<Dim, detail::ScalarPack>(s.x.data(), s.v.data(), portable.data(), lo, hi);
+    diagonals.template accumulate<Dim>(s.x.data(), s.v.data(), simd.data(), lo, hi);
+    INFO("rows " << lo << " to " << hi);
+    CHECK((portable.array() == simd.array()).all());
+    // Rows outside [lo, hi) are not written.
+    CHECK((portable.topRows(lo).array() == 0.5).all());
+  }
+}
+
+}  // namespace
+
+TEST_CASE("spring kernel gives the same bits with the portable and the SIMD pack", "[spring_kernel]") {
+  for (bool mixed : {false, true}) {
+    INFO((mixed ? "mixed ks" : "uniform"));
+    {
+      const auto [s, springs] = perturbed_lattice<2>({8, 4}, 19, mixed);
+      check_packs(s, springs, true);
+    }
+    {
+      const auto [s, springs] = perturbed_lattice<2>({37, 23}, 23, mixed);
+      check_packs(s, springs, false);
+    }
+    {
+      const auto [s, springs] = perturbed_lattice<3>({2, 3, 4}, 29, mixed);
+      check_packs(s, springs, true);
+    }
+    {
+      const auto [s, springs] = perturbed_lattice<3>({11, 9, 13}, 31, mixed);
+      check_packs(s, springs, false);
+    }
+  }
 }
