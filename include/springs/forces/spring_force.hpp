@@ -193,8 +193,10 @@ struct SpringForceCache {
 /// A spring of zero length has no direction: the force is then NaN and the run stops there.
 ///
 /// Kernels: a lattice-like list (few distinct b - a, e.g. every lattice of scenes/lattice.hpp)
-/// is evaluated in diagonal form (detail::SpringDiagonals: contiguous reads and writes, no
-/// index gathers); any other list by the CSR kernel below (chunks gathered through the indices).
+/// is evaluated in diagonal form (detail::SpringDiagonals: two springs per SIMD pack, computed
+/// and scattered in registers; runs of contiguous slots, or for a system of at most one chunk a
+/// flat list of spring pairs); any other list by the CSR kernel below (chunks gathered through
+/// the indices).
 /// Both are derived from `springs` on the first accumulate() and again whenever the thread count changes
 /// or `springs` is assigned a list of another size or storage. After editing `springs` in place
 /// (its topology, or its rest lengths, ks or kd, which the diagonal form copies) or copy-assigning
@@ -205,8 +207,8 @@ struct SpringForceCache {
 /// system never pays for a dispatch that costs more than its work (the default is the measured
 /// cross-over, docs/performance.md; set springs_per_thread = 0 to use `threads` at every size).
 /// With one active thread accumulate() runs on the caller; with more the work is split over a
-/// persistent pool owned by this force: the diagonal kernel splits its two passes by particle
-/// ranges, the CSR kernel its rows by spring counts (SpringPartition).
+/// persistent pool owned by this force: the diagonal kernel splits the rows of f into ranges on
+/// its chunk grid, the CSR kernel its rows by spring counts (SpringPartition).
 ///
 /// Determinism: every spring's force comes from one compiled loop per kernel, and each row of f
 /// receives its contributions in the same order whatever the thread count, so the result is
