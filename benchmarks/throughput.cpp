@@ -6,12 +6,14 @@
 // kick + drift + force-reset loop), and the machine's limits: the STREAM triad bandwidth and
 // the cost of the square root and divide each spring needs.
 //
-// Usage: throughput [RESULTS.csv] [--max-side N] [--seconds S] [--lattice L]
+// Usage: throughput [RESULTS.csv] [--max-side N] [--seconds S] [--lattice L [--run N]]
 //   --max-side N  largest 2D lattice side (default 1000; the smoke test uses 32); 3D lattices
 //                 up to a side of N / 10
 //   --seconds S   measuring time per configuration (default 1.0), split into 7 repetitions;
 //                 the table reports the best and the median repetition.
 //   --lattice L   only the lattice named L (e.g. 8x4, 1000x1000, 22x22x22)
+//   --run N       with --lattice: no timing, only N library steps of that lattice on one thread
+//                 (for whole-process CPU-time pairs against the peer, e.g. /usr/bin/time)
 // Prints a table and writes one CSV row per (lattice, threads, kernel) to RESULTS.csv. Kernels:
 // force (SpringForce::accumulate), step (LeapFrog::step, fused), plain (the loop below), auto:N
 // (the step with SpringForce's own thread choice, N threads).
@@ -264,6 +266,19 @@ void measure(const std::array<long, Dim>& counts, const Limits& limits, double s
   }
 }
 
+/// --run: `steps` library steps of one lattice on one thread, untimed; prints a checksum so the
+/// work cannot be skipped.
+template <int Dim>
+int run_only(const std::array<long, Dim>& counts, long steps) {
+  auto model = benchmarks::perturbed_lattice<Dim>(counts, 0.1, 1.0);
+  const double dt = 1e-3;
+  LeapFrog leapfrog;
+  leapfrog.start(model, dt);
+  for (long n = 0; n < steps; ++n) leapfrog.step(model, dt);
+  std::printf("%s: %ld steps, checksum %.6f\n", shape_name(counts.data(), Dim).c_str(), steps, model.system.x.sum());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -271,6 +286,7 @@ int main(int argc, char** argv) {
   long max_side = 1000;
   double seconds = 1.0;
   std::string only;  // empty: every lattice
+  long run_steps = 0;  // --run: steps without timing
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--max-side" && i + 1 < argc) {
@@ -279,12 +295,23 @@ int main(int argc, char** argv) {
       seconds = std::atof(argv[++i]);
     } else if (arg == "--lattice" && i + 1 < argc) {
       only = argv[++i];
+    } else if (arg == "--run" && i + 1 < argc) {
+      run_steps = std::atol(argv[++i]);
     } else if (!arg.empty() && arg[0] != '-') {
       csv_path = arg;
     } else {
-      std::fprintf(stderr, "usage: throughput [RESULTS.csv] [--max-side N] [--seconds S] [--lattice L]\n");
+      std::fprintf(stderr, "usage: throughput [RESULTS.csv] [--max-side N] [--seconds S] [--lattice L [--run N]]\n");
       return 2;
     }
+  }
+
+  if (run_steps > 0) {
+    long counts[3] = {0, 0, 0};
+    const int dims = std::sscanf(only.c_str(), "%ldx%ldx%ld", &counts[0], &counts[1], &counts[2]);
+    if (dims == 2) return run_only<2>({counts[0], counts[1]}, run_steps);
+    if (dims == 3) return run_only<3>({counts[0], counts[1], counts[2]}, run_steps);
+    std::fprintf(stderr, "throughput: --run needs --lattice CxR or CxRxL, got '%s'\n", only.c_str());
+    return 2;
   }
 
   // Arrays of 3 x 512 MiB, far beyond any cache this machine reports, unless the run is small.
