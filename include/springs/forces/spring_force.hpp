@@ -217,8 +217,10 @@ struct SpringForce {
   SpringList springs;  ///< the springs (CSR), setup data
   int threads = 1;     ///< most threads that accumulate the force, >= 1 (1: the calling thread only)
   /// Springs per active thread (see active_threads()); 0: always `threads`. The default is the
-  /// 2-thread cross-over measured by benchmarks/throughput.cpp on 2D and 3D lattices.
-  Index springs_per_thread = 100000;
+  /// 2-thread cross-over of the full step measured by benchmarks/throughput.cpp on a quiet
+  /// machine (docs/performance.md): even at 3 906 springs, 1.34x faster at 39 402, so two
+  /// threads from 20 000 springs.
+  Index springs_per_thread = 10000;
   mutable detail::SpringForceCache cache;  ///< derived from springs and threads; see refresh()
 
   /// Forgets everything derived from `springs` (rebuilt on the next accumulate()).
