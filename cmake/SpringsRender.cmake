@@ -1,14 +1,14 @@
-# Optional offscreen rendering: OSMesa (software OpenGL through llvmpipe), libpng and a thread
-# library for the background PNG encoder.  Included from the top-level CMakeLists.txt right after
+# Optional offscreen rendering: OSMesa (software OpenGL through llvmpipe), libdeflate (PNG
+# compression), libpng (PNG reading) and a thread library for the background PNG encoder.  Included from the top-level CMakeLists.txt right after
 # springs::springs is defined, so plain set() reaches the parent scope.
 #
-#   SPRINGS_RENDER=AUTO  render when OSMesa, libpng and threads are all found (the default)
+#   SPRINGS_RENDER=AUTO  render when OSMesa, libdeflate, libpng and threads are all found (the default)
 #   SPRINGS_RENDER=ON    the same, but a missing dependency is a configuration error
 #   SPRINGS_RENDER=OFF   no rendering; springs::render is not defined
 #
 # Sets SPRINGS_HAVE_RENDER to ON or OFF.  When ON, the INTERFACE target springs::render carries the
 # include paths, the libraries and the compile definition SPRINGS_HAVE_RENDER=1.  Nothing is
-# downloaded: on Debian the dependencies are libosmesa6-dev and libpng-dev.
+# downloaded: on Debian the dependencies are libosmesa6-dev, libdeflate-dev and libpng-dev.
 
 set(SPRINGS_HAVE_RENDER OFF)
 string(TOUPPER "${SPRINGS_RENDER}" springs_render_mode)
@@ -30,6 +30,13 @@ if(PkgConfig_FOUND)
 endif()
 if(NOT SPRINGS_OSMESA_FOUND)
   list(APPEND springs_render_missing "OSMesa (pkg-config module 'osmesa', Debian package libosmesa6-dev)")
+endif()
+
+if(PkgConfig_FOUND)
+  pkg_check_modules(SPRINGS_DEFLATE QUIET IMPORTED_TARGET libdeflate)
+endif()
+if(NOT SPRINGS_DEFLATE_FOUND)
+  list(APPEND springs_render_missing "libdeflate (pkg-config module 'libdeflate', Debian package libdeflate-dev)")
 endif()
 
 find_package(PNG QUIET)
@@ -55,8 +62,8 @@ endif()
 
 add_library(springs_render INTERFACE)
 add_library(springs::render ALIAS springs_render)
-target_link_libraries(springs_render INTERFACE springs::springs PkgConfig::SPRINGS_OSMESA PNG::PNG Threads::Threads)
+target_link_libraries(springs_render INTERFACE springs::springs PkgConfig::SPRINGS_OSMESA PkgConfig::SPRINGS_DEFLATE PNG::PNG Threads::Threads)
 target_compile_definitions(springs_render INTERFACE SPRINGS_HAVE_RENDER=1)
 
 set(SPRINGS_HAVE_RENDER ON)
-message(STATUS "springs: rendering ON (OSMesa ${SPRINGS_OSMESA_VERSION}, libpng ${PNG_VERSION_STRING})")
+message(STATUS "springs: rendering ON (OSMesa ${SPRINGS_OSMESA_VERSION}, libdeflate ${SPRINGS_DEFLATE_VERSION}, libpng ${PNG_VERSION_STRING})")

@@ -8,7 +8,7 @@ set -euo pipefail
 
 core=(build-essential cmake ninja-build pkg-config libeigen3-dev catch2 libcli11-dev
       libtomlplusplus-dev nlohmann-json3-dev)
-extra=(libosmesa6-dev libpng-dev ffmpeg python3-matplotlib python3-numpy libboost-dev
+extra=(libosmesa6-dev libpng-dev libdeflate-dev ffmpeg python3-matplotlib python3-numpy libboost-dev
        clang libclang-rt-14-dev)  # clang + its runtime: the libFuzzer targets (fuzz/) in CI
 
 packages=("${core[@]}")

@@ -48,7 +48,7 @@ struct FrameTimings {
 class FrameSink {
  public:
   /// Creates `directory` (and its parents) if needed. `queue_capacity` >= 1 images wait at most;
-  /// `compression_level` is the zlib level of write_png.
+  /// `compression_level` is the PngEncoder level, in [0, max_png_compression_level].
   explicit FrameSink(std::string directory, int queue_capacity = 4,
                      int compression_level = default_png_compression_level, int encoder_threads = 2)
       : directory_(std::move(directory)), compression_level_(compression_level) {
@@ -60,8 +60,9 @@ class FrameSink {
       throw std::invalid_argument("FrameSink: queue capacity must be at least 1, got " +
                                   std::to_string(queue_capacity));
     }
-    if (compression_level < 0 || compression_level > 9) {
-      throw std::invalid_argument("FrameSink: compression level must be in [0, 9], got " +
+    if (compression_level < 0 || compression_level > max_png_compression_level) {
+      throw std::invalid_argument("FrameSink: compression level must be in [0, " +
+                                  std::to_string(max_png_compression_level) + "], got " +
                                   std::to_string(compression_level));
     }
     std::error_code error;
@@ -158,6 +159,7 @@ class FrameSink {
   /// workers encode different frames at once; each frame has its own file, so their order of
   /// completion does not matter.
   void run() {
+    PngEncoder encoder(compression_level_);  // level checked by the constructor: does not throw
     std::unique_lock<std::mutex> lock(mutex_);
     while (true) {
       frame_queued_.wait(lock, [this] { return slots_[next_take_].state == SlotState::queued || finished_ || worker_error_; });
@@ -170,7 +172,7 @@ class FrameSink {
       const auto start = std::chrono::steady_clock::now();
       std::exception_ptr error;
       try {
-        write_png(frame_path(slot.frame), slot.image, compression_level_);
+        encoder.write(frame_path(slot.frame), slot.image);
       } catch (...) {
         error = std::current_exception();
       }

@@ -1,28 +1,33 @@
 #pragma once
 /// \file png_writer.hpp
-/// write_png / read_png: 8-bit RGB PNG files through libpng.
+/// PngEncoder / write_png: 8-bit RGB PNG files, deflated with libdeflate; read_png through libpng.
 
 #include <springs/render/image.hpp>
 
+#include <libdeflate.h>
 #include <png.h>
 
 #include <cerrno>
 #include <csetjmp>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace springs::render {
 
-/// zlib level write_png uses by default: 1 is the fastest level that still compresses; with no
-/// row filter a 1280x720 frame encodes in about 10 ms, against about 50 ms with libpng's defaults.
-inline constexpr int default_png_compression_level = 1;
+/// libdeflate level write_png uses by default (0 = store, 12 = smallest). Measured on ex3 frames
+/// (1280x720, no row filter; benchmarks/render_benchmark.cpp prints it): level 2 deflates a frame
+/// in about half the time of zlib level 1 through libpng, and a little smaller.
+inline constexpr int default_png_compression_level = 2;
+inline constexpr int max_png_compression_level = 12;  ///< libdeflate's largest level
 
 namespace detail {
 
 /// libpng reports errors through a callback that must not return; it copies the message here and
-/// long-jumps back to the setjmp in encode_png / decode_png, which then throw a C++ exception from
+/// long-jumps back to the setjmp in decode_png, which then throw a C++ exception from
 /// ordinary code (never through libpng's C frames).
 struct PngErrorMessage {
   char text[256] = {};
@@ -35,36 +40,6 @@ struct PngErrorMessage {
 }
 
 inline void png_warning_callback(png_structp, png_const_charp) {}
-
-/// Encodes `image` into the open `file`; false (with `error` filled in) if libpng fails. Only plain
-/// C data lives in this frame, so the longjmp skips no destructor.
-inline bool encode_png(std::FILE* file, const Image& image, int compression_level, PngErrorMessage& error) {
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, png_error_callback, png_warning_callback);
-  if (png == nullptr) {
-    std::snprintf(error.text, sizeof error.text, "cannot create the libpng write structure");
-    return false;
-  }
-  png_infop info = png_create_info_struct(png);
-  if (info == nullptr) {
-    png_destroy_write_struct(&png, nullptr);
-    std::snprintf(error.text, sizeof error.text, "cannot create the libpng info structure");
-    return false;
-  }
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    return false;
-  }
-  png_init_io(png, file);
-  png_set_IHDR(png, info, static_cast<png_uint_32>(image.width()), static_cast<png_uint_32>(image.height()), 8,
-               PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
-  png_set_compression_level(png, compression_level);
-  png_write_info(png, info);
-  for (int row = 0; row < image.height(); ++row) png_write_row(png, image.row_data(row));
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
-  return true;
-}
 
 /// Decodes the PNG in the open `file` into `image`, converting any bit depth and colour type to
 /// 8-bit RGB (alpha dropped); false (with `error` filled in) if libpng fails.
@@ -100,33 +75,120 @@ inline bool decode_png(std::FILE* file, Image& image, PngErrorMessage& error) {
 
 }  // namespace detail
 
-/// Writes `image` to `path` as an 8-bit RGB PNG with zlib level `compression_level` (0 = store,
-/// 9 = smallest) and no row filter. Throws std::runtime_error naming the path if the file cannot
-/// be opened, encoded or closed (a full disk shows up at close).
+/// Writes 8-bit RGB PNG files: the rows, each with filter byte 0 (none), deflated in one zlib
+/// stream by libdeflate into one IDAT chunk. Keeps its compressor and buffers, so a long-lived
+/// encoder (one per FrameSink worker) allocates nothing after the first frame of a size.
+/// Not thread-safe: one encoder per thread.
+class PngEncoder {
+ public:
+  /// `compression_level` in [0, max_png_compression_level]: 0 stores, higher is smaller and slower.
+  explicit PngEncoder(int compression_level = default_png_compression_level) {
+    if (compression_level < 0 || compression_level > max_png_compression_level) {
+      throw std::invalid_argument("PngEncoder: compression level must be in [0, " +
+                                  std::to_string(max_png_compression_level) + "], got " +
+                                  std::to_string(compression_level));
+    }
+    compressor_ = libdeflate_alloc_compressor(compression_level);
+    if (compressor_ == nullptr) throw std::runtime_error("PngEncoder: libdeflate_alloc_compressor failed");
+  }
+  PngEncoder(const PngEncoder&) = delete;
+  PngEncoder& operator=(const PngEncoder&) = delete;
+  ~PngEncoder() { libdeflate_free_compressor(compressor_); }
+
+  /// Writes `image` to `path`. Throws std::runtime_error naming the path if the file cannot be
+  /// opened, written or closed (a full disk shows up at write or close); a file that could not
+  /// be written whole is removed, so that no truncated PNG is left behind.
+  void write(const std::string& path, const Image& image) {
+    if (image.empty()) throw std::invalid_argument("write_png: image for '" + path + "' is empty");
+    encode(image);
+    std::FILE* file = std::fopen(path.c_str(), "wb");
+    if (file == nullptr) {
+      throw std::runtime_error("write_png: cannot open '" + path + "' for writing: " + std::strerror(errno));
+    }
+    errno = 0;
+    const bool written = std::fwrite(head_.data(), 1, head_.size(), file) == head_.size() &&
+                         std::fwrite(deflated_.data(), 1, deflated_size_, file) == deflated_size_ &&
+                         std::fwrite(tail_.data(), 1, tail_.size(), file) == tail_.size();
+    const int write_errno = errno;
+    const bool closed = std::fclose(file) == 0;
+    const int close_errno = errno;
+    if (!written || !closed) {
+      std::remove(path.c_str());
+      throw std::runtime_error("write_png: cannot finish writing '" + path + "': " +
+                               std::strerror(!written ? write_errno : close_errno));
+    }
+  }
+
+ private:
+  /// Builds the file as head_ (signature, IHDR, IDAT length and type), deflated_ (the zlib stream
+  /// of the rows, deflated_size_ bytes) and tail_ (IDAT's CRC, IEND).
+  void encode(const Image& image) {
+    const std::size_t stride = static_cast<std::size_t>(image.width()) * Image::channels;
+    rows_.resize((stride + 1) * static_cast<std::size_t>(image.height()));
+    for (int row = 0; row < image.height(); ++row) {
+      std::uint8_t* out = rows_.data() + static_cast<std::size_t>(row) * (stride + 1);
+      out[0] = 0;  // filter type None
+      std::memcpy(out + 1, image.row_data(row), stride);
+    }
+    const std::size_t bound = libdeflate_zlib_compress_bound(compressor_, rows_.size());
+    if (deflated_.size() < bound) deflated_.resize(bound);
+    deflated_size_ = libdeflate_zlib_compress(compressor_, rows_.data(), rows_.size(), deflated_.data(), bound);
+    if (deflated_size_ == 0) throw std::runtime_error("write_png: libdeflate could not compress the image");
+    if (deflated_size_ > 0x7fffffffu) throw std::runtime_error("write_png: image too large for one PNG chunk");
+
+    head_.clear();
+    static constexpr std::uint8_t signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    head_.insert(head_.end(), signature, signature + 8);
+    std::uint8_t header[13];
+    put_u32(header, static_cast<std::uint32_t>(image.width()));
+    put_u32(header + 4, static_cast<std::uint32_t>(image.height()));
+    header[8] = 8;   // bit depth
+    header[9] = 2;   // colour type: RGB
+    header[10] = 0;  // compression: deflate
+    header[11] = 0;  // filter method: adaptive (each row's filter byte)
+    header[12] = 0;  // no interlace
+    append_chunk(head_, "IHDR", header, sizeof header);
+    std::uint8_t idat[8];
+    put_u32(idat, static_cast<std::uint32_t>(deflated_size_));
+    std::memcpy(idat + 4, "IDAT", 4);
+    head_.insert(head_.end(), idat, idat + 8);
+
+    tail_.assign(4, 0);
+    put_u32(tail_.data(),
+            static_cast<std::uint32_t>(libdeflate_crc32(libdeflate_crc32(0, idat + 4, 4), deflated_.data(), deflated_size_)));
+    append_chunk(tail_, "IEND", nullptr, 0);
+  }
+
+  static void put_u32(std::uint8_t* out, std::uint32_t value) {  // PNG integers are big-endian
+    out[0] = static_cast<std::uint8_t>(value >> 24);
+    out[1] = static_cast<std::uint8_t>(value >> 16);
+    out[2] = static_cast<std::uint8_t>(value >> 8);
+    out[3] = static_cast<std::uint8_t>(value);
+  }
+
+  /// Appends a chunk to `out`: length, type, data, CRC-32 of type and data.
+  static void append_chunk(std::vector<std::uint8_t>& out, const char* type, const std::uint8_t* data, std::size_t size) {
+    const std::size_t start = out.size();
+    out.resize(start + 8 + size + 4);
+    put_u32(out.data() + start, static_cast<std::uint32_t>(size));
+    std::memcpy(out.data() + start + 4, type, 4);
+    if (size > 0) std::memcpy(out.data() + start + 8, data, size);
+    put_u32(out.data() + start + 8 + size, static_cast<std::uint32_t>(libdeflate_crc32(0, out.data() + start + 4, size + 4)));
+  }
+
+  libdeflate_compressor* compressor_ = nullptr;
+  std::vector<std::uint8_t> rows_;      ///< filter byte + RGB bytes of each row: the data deflated
+  std::vector<std::uint8_t> deflated_;  ///< the zlib stream (its first deflated_size_ bytes)
+  std::size_t deflated_size_ = 0;
+  std::vector<std::uint8_t> head_, tail_;
+};
+
+/// Writes `image` to `path` as an 8-bit RGB PNG at `compression_level` (0 = store, 12 = smallest)
+/// with no row filter (PngEncoder::write; for many frames keep one PngEncoder instead).
 inline void write_png(const std::string& path, const Image& image,
                       int compression_level = default_png_compression_level) {
   if (image.empty()) throw std::invalid_argument("write_png: image for '" + path + "' is empty");
-  if (compression_level < 0 || compression_level > 9) {
-    throw std::invalid_argument("write_png: compression level must be in [0, 9], got " +
-                                std::to_string(compression_level));
-  }
-  std::FILE* file = std::fopen(path.c_str(), "wb");
-  if (file == nullptr) {
-    throw std::runtime_error("write_png: cannot open '" + path + "' for writing: " + std::strerror(errno));
-  }
-  detail::PngErrorMessage error;
-  errno = 0;
-  const bool encoded = detail::encode_png(file, image, compression_level, error);
-  const int encode_errno = errno;
-  const bool closed = std::fclose(file) == 0;
-  const int close_errno = errno;
-  // A frame that could not be written whole is removed, so that no truncated PNG is left behind.
-  if (!encoded || !closed) std::remove(path.c_str());
-  if (!encoded) {
-    throw std::runtime_error("write_png: cannot encode '" + path + "': " + error.text +
-                             (encode_errno != 0 ? std::string(": ") + std::strerror(encode_errno) : std::string()));
-  }
-  if (!closed) throw std::runtime_error("write_png: cannot finish writing '" + path + "': " + std::strerror(close_errno));
+  PngEncoder(compression_level).write(path, image);
 }
 
 /// Reads the PNG at `path` as 8-bit RGB. Throws std::runtime_error naming the path if the file
