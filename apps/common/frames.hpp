@@ -21,6 +21,7 @@
 #include <cstdlib>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -236,7 +237,7 @@ class FrameRecorder {
     if (view.circle_x && !view.circle_x->empty()) {
       circles_.resize(static_cast<Index>(view.circle_x->size()), 2);
       for (Index k = 0; k < circles_.rows(); ++k) circles_.row(k) << (*view.circle_x)[static_cast<std::size_t>(k)], view.circle_y;
-      renderer_.draw_circles(circles_, view.circle_radius, render::colours::obstacle);
+      renderer_.draw_static_circles(circles_, view.circle_radius, render::colours::obstacle);
     }
     if (view.springs) renderer_.draw_springs(*view.x, *view.springs, 2.0);
     if (view.edges && !view.edges->empty()) {
@@ -262,8 +263,11 @@ class FrameRecorder {
   void aim(const SceneView2D& view) {
     const Matrix2& x = *view.x;
     if (plan_.follow_x) {
+      // The centre snapped to whole output pixels (at most half a pixel off the mean), so that
+      // the view moves by whole pixels and the renderer can reuse its band of static circles.
       camera_.half_height = plan_.half_height;
-      camera_.centre = Vector2(x.col(0).mean(), plan_.centre[1]);
+      const double pixels_per_length = renderer_.height() / (2.0 * plan_.half_height);
+      camera_.centre = Vector2(std::round(x.col(0).mean() * pixels_per_length) / pixels_per_length, plan_.centre[1]);
       return;
     }
     // Fit the union of every frame's particles so far: the view only ever zooms out.

@@ -7,8 +7,11 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 using namespace springs;
@@ -193,11 +196,23 @@ TEST_CASE("write_png then read_png gives back the same bytes", "[render][png]") 
                                           static_cast<std::uint8_t>(column * row)});
     }
   }
-  for (int level : {0, 1, 9}) {
+  // Written by PngEncoder (libdeflate), read back by libpng: an independent decoder checks the
+  // chunks, CRCs, zlib stream and filter bytes. Every level from store to the smallest.
+  for (int level : {0, 1, default_png_compression_level, max_png_compression_level}) {
     const std::string path = (directory / ("image_" + std::to_string(level) + ".png")).string();
     write_png(path, image, level);
     CHECK(read_png(path) == image);
   }
+  CHECK_THROWS_AS(write_png((directory / "bad.png").string(), image, max_png_compression_level + 1),
+                  std::invalid_argument);
+  CHECK_FALSE(std::filesystem::exists(directory / "bad.png"));
+  // One encoder for several images of different sizes, as a FrameSink worker keeps one.
+  PngEncoder encoder;
+  Image small(3, 2, colours::particle);
+  encoder.write((directory / "big.png").string(), image);
+  encoder.write((directory / "small.png").string(), small);
+  CHECK(read_png((directory / "big.png").string()) == image);
+  CHECK(read_png((directory / "small.png").string()) == small);
 
   Renderer<2> renderer(small_settings(160, 90));
   const Scene2D scene;
@@ -339,4 +354,126 @@ TEST_CASE("smoothed 2D edges blend into the background, and without smoothing th
   };
   CHECK(mixed_pixels(false) == 0);
   CHECK(mixed_pixels(true) >= 2);  // at least one blended pixel on each side of the disc
+}
+
+namespace {
+
+/// A row of overlapping obstacle circles with a stretched and a compressed spring lying across
+/// them, for the static-circle band.
+struct BandScene {
+  Scene2D springs;
+  Matrix<2> circles;
+  double radius = 0.3;  // [length]
+  BandScene() : circles(9, 2) {
+    for (Index c = 0; c < circles.rows(); ++c) circles.row(c) << -2.0 + 0.5 * static_cast<double>(c), -0.6;
+  }
+};
+
+/// One frame of BandScene seen by `camera`, the circles drawn as static (band) or each frame.
+const Image& draw_band_scene(Renderer<2>& renderer, const BandScene& scene, const Camera2D& camera, bool band) {
+  renderer.begin_frame(camera);
+  if (band) {
+    renderer.draw_static_circles(scene.circles, scene.radius, colours::obstacle);
+  } else {
+    renderer.draw_circles(scene.circles, scene.radius, colours::obstacle);
+  }
+  renderer.draw_springs(scene.springs.x, scene.springs.springs, 3.0);
+  renderer.draw_particles(scene.springs.x, scene.springs.particle_radius, colours::particle);
+  return renderer.end_frame();
+}
+
+/// How two images differ: the largest difference of any channel of a pixel on a circle's rim
+/// (centre within 1.5 pixels of the circle's edge, or of the image's left or right edge) and
+/// elsewhere, and how many pixels differ at all.
+struct ImageDifference {
+  int largest_on_rims = 0, largest_elsewhere = 0;
+  long differing = 0;
+};
+
+ImageDifference image_difference(const Image& a, const Image& b, const BandScene& scene, const Camera2D& camera) {
+  ImageDifference result;
+  const double pixels_per_length = a.height() / (2.0 * camera.half_height);
+  for (int row = 0; row < a.height(); ++row) {
+    for (int column = 0; column < a.width(); ++column) {
+      const Colour p = a.pixel(column, row), q = b.pixel(column, row);
+      const int d = std::max({std::abs(p.red - q.red), std::abs(p.green - q.green), std::abs(p.blue - q.blue)});
+      const Vector2 world = camera.centre + Vector2(column + 0.5 - 0.5 * a.width(), 0.5 * a.height() - row - 0.5) /
+                                                pixels_per_length;
+      bool rim = column < 2 || column >= a.width() - 2;
+      for (Index c = 0; c < scene.circles.rows(); ++c) {
+        const double from_edge = (world - scene.circles.row(c)).norm() - scene.radius;
+        rim = rim || std::abs(from_edge) * pixels_per_length <= 1.5;
+      }
+      (rim ? result.largest_on_rims : result.largest_elsewhere) =
+          std::max(rim ? result.largest_on_rims : result.largest_elsewhere, d);
+      result.differing += d > 0;
+    }
+  }
+  return result;
+}
+
+}  // namespace
+
+TEST_CASE("static circles from the cached band match drawing them every frame", "[render][band]") {
+  const BandScene scene;
+  Renderer<2> cached(small_settings(320, 180)), direct(small_settings(320, 180));
+  Camera2D camera;
+  camera.half_height = 1.0;
+  const double pixels_per_length = 180 / (2.0 * camera.half_height);
+  int band_frames = 0;
+  // The camera moves right by whole pixels, as FrameRecorder's following camera does.
+  for (int shift : {0, 7, 13, 40, 95, 96, 150}) {
+    camera.centre = Vector2(shift / pixels_per_length, 0.0);
+    const Image& a = draw_band_scene(cached, scene, camera, true);
+    const Image& b = draw_band_scene(direct, scene, camera, false);
+    band_frames += cached.last_frame_used_band();
+    const ImageDifference d = image_difference(a, b, scene, camera);
+    INFO("shift " << shift << " px: largest difference " << d.largest_on_rims << " on rims, "
+                  << d.largest_elsewhere << " elsewhere; " << d.differing << " pixels differ");
+    // Off the rims the band holds the pixels of drawing the circles here (the vertices move by
+    // whole pixels); over it, the anti-aliased edges of the springs and particles are blended with
+    // two 8-bit roundings (GL's premultiplied colour, then the CPU's blend) instead of one: at
+    // most 1 + 1 levels apart.
+    CHECK(d.largest_elsewhere <= 2);
+    // On the rims the smooth rim lines sit elsewhere in their tile than in the frame, and the
+    // rasteriser's anti-aliased lines make discrete choices at segment ends (seen where two
+    // circles' rims cross) and at the frame edge (where the direct draw clips them): a few pixels
+    // differ by up to 16 levels (measured); 32 levels (1/8 of the range) and 0.1 % of the pixels
+    // bound it.
+    CHECK(d.largest_on_rims <= 32);
+    CHECK(d.differing <= 0.001 * a.width() * a.height());
+  }
+  // The first frame of a view draws the circles; the band is built on the second and used from then on.
+  CHECK(band_frames == 6);
+}
+
+TEST_CASE("the band is not used off the pixel grid, and a new zoom builds a new one", "[render][band]") {
+  const BandScene scene;
+  Renderer<2> cached(small_settings(320, 180)), direct(small_settings(320, 180));
+  Camera2D camera;
+  camera.half_height = 1.0;
+  const double pixels_per_length = 180 / (2.0 * camera.half_height);
+  for (int k = 0; k < 2; ++k) draw_band_scene(cached, scene, camera, true);
+  REQUIRE(cached.last_frame_used_band());
+  // Half a pixel off the grid: drawn as draw_circles() draws them, so exactly the direct image.
+  camera.centre = Vector2(10.5 / pixels_per_length, 0.0);
+  const Image& off_grid = draw_band_scene(cached, scene, camera, true);
+  CHECK_FALSE(cached.last_frame_used_band());
+  CHECK(off_grid == draw_band_scene(direct, scene, camera, false));
+  // A new zoom: drawn directly on its first frame, from a new band on its second, which matches.
+  camera.half_height = 1.25;
+  camera.centre = Vector2(0.0, 0.0);
+  draw_band_scene(cached, scene, camera, true);
+  CHECK_FALSE(cached.last_frame_used_band());
+  const Image& zoomed = draw_band_scene(cached, scene, camera, true);
+  CHECK(cached.last_frame_used_band());
+  const ImageDifference d = image_difference(zoomed, draw_band_scene(direct, scene, camera, false), scene, camera);
+  CHECK(d.largest_elsewhere <= 2);  // as in the test above
+  CHECK(d.largest_on_rims <= 32);
+  // Supersampling draws the circles every frame.
+  RendererSettings supersampled = small_settings(160, 90);
+  supersampled.supersample = 2;
+  Renderer<2> fine(supersampled);
+  for (int k = 0; k < 3; ++k) draw_band_scene(fine, scene, camera, true);
+  CHECK_FALSE(fine.last_frame_used_band());
 }

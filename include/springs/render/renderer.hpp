@@ -11,6 +11,7 @@
 
 #include <GL/gl.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -61,6 +62,8 @@ class Renderer {
       : settings_(validated(settings)),
         context_(settings_.width * settings_.supersample, settings_.height * settings_.supersample, Dim == 3 ? 24 : 0),
         image_(settings_.width, settings_.height, settings_.background) {
+    blend_func_separate_ = reinterpret_cast<BlendFuncSeparate>(OSMesaGetProcAddress("glBlendFuncSeparate"));
+    if (blend_func_separate_ == nullptr) throw std::runtime_error("Renderer: OSMesa has no glBlendFuncSeparate (OpenGL 1.4)");
     build_unit_circle();
     if constexpr (Dim == 3) build_unit_sphere();
     if constexpr (Dim == 2) build_disc_texture();
@@ -72,15 +75,163 @@ class Renderer {
   int height() const { return settings_.height; }  ///< output height [pixels]
   double aspect() const { return static_cast<double>(settings_.width) / settings_.height; }
 
-  /// Clears the frame to the background colour and sets up `camera`.
+  /// Starts a frame seen by `camera`; the frame is cleared to the background colour by the first
+  /// draw call (or end_frame), after draw_static_circles() has chosen how.
   void begin_frame(const Camera& camera) {
     frame_start_ = std::chrono::steady_clock::now();
-    if constexpr (Dim == 2) pixels_per_length_ = context_.height() / (2.0 * camera.half_height);
+    if constexpr (Dim == 2) {
+      pixels_per_length_ = context_.height() / (2.0 * camera.half_height);
+      camera_ = camera;
+      band_in_use_ = false;
+    }
+    clear_pending_ = true;
+    set_up_camera(camera);
+  }
+
+  /// Discs that never move in the world, all of one `radius` [length] and `colour`, at the rows
+  /// of `centres` [length] (2D only; the rigid circles of the sliding scenes). Call it first in a
+  /// frame, before any other draw: they lie under everything else.
+  ///
+  /// When the camera keeps its zoom and height from frame to frame and moves sideways by whole
+  /// output pixels (FrameRecorder snaps a following camera to the pixel grid), the discs are drawn
+  /// once into a cached band image wider than the view, and each frame copies its part of the
+  /// band instead of drawing them (supersample 1 with smooth edges only). The other primitives are
+  /// then drawn over a transparent frame and blended over the band on the CPU in end_frame(), which
+  /// matches drawing everything each frame up to the 8-bit rounding of the blend at their
+  /// anti-aliased edges. Otherwise the discs are drawn as draw_circles() does.
+  void draw_static_circles(const Matrix<2>& centres, double radius, Colour colour) {
+    static_assert(Dim == 2, "draw_static_circles draws 2D discs");
+    if (!clear_pending_) throw std::logic_error("draw_static_circles: call it first in a frame");
+    if (band_usable(centres, radius, colour)) {
+      band_in_use_ = true;
+      clear(true);
+      return;
+    }
+    draw_circles(centres, radius, colour);
+  }
+
+  /// Filled discs of one `radius` [length] at the rows of `centres` [length] (2D only), e.g. the
+  /// rigid obstacle circles.
+  void draw_circles(const Matrix<2>& centres, double radius, Colour colour) {
+    static_assert(Dim == 2, "draw_circles draws 2D discs; use draw_particles for spheres in 3D");
+    clear_if_pending();
+    draw_discs(centres.rows(), radius, [&](Index i) { return Disc{centres(i, 0), centres(i, 1), radius, colour}; });
+  }
+
+  /// Filled discs of radius radii[i] [length] at centres.row(i) [length] (2D only).
+  void draw_circles(const Matrix<2>& centres, const Eigen::VectorXd& radii, Colour colour) {
+    static_assert(Dim == 2, "draw_circles draws 2D discs; use draw_particles for spheres in 3D");
+    clear_if_pending();
+    if (radii.size() != centres.rows()) {
+      throw std::invalid_argument("draw_circles: " + std::to_string(radii.size()) + " radii for " +
+                                  std::to_string(centres.rows()) + " centres");
+    }
+    draw_discs(centres.rows(), radii.size() ? radii.maxCoeff() : 0.0,
+               [&](Index i) { return Disc{centres(i, 0), centres(i, 1), radii[i], colour}; });
+  }
+
+  /// Every spring of `springs` as a line `line_width` [output pixels] wide between the positions
+  /// `x` [length] of its particles, coloured by its strain (|r| - L) / L with strain_colour():
+  /// blue compressed, light grey at rest length, red stretched, saturating at +-10 %.
+  void draw_springs(const Matrix<Dim>& x, const SpringList& springs, double line_width) {
+    if (springs.particle_count() != x.rows()) {
+      throw std::invalid_argument("draw_springs: spring list built for " + std::to_string(springs.particle_count()) +
+                                  " particles, positions for " + std::to_string(x.rows()));
+    }
+    clear_if_pending();
+    begin_batch();
+    for (Index a = 0; a < springs.particle_count(); ++a) {
+      for (Index s = springs.offsets[a]; s < springs.offsets[a + 1]; ++s) {
+        const Index b = springs.other[s];
+        const double length = (x.row(b) - x.row(a)).norm();
+        const Colour colour = strain_colour((length - springs.rest_length[s]) / springs.rest_length[s]);
+        add_vertex(x.row(a), colour);
+        add_vertex(x.row(b), colour);
+      }
+    }
+    flush_lines(line_width);
+  }
+
+  /// Straight segments from starts.row(k) to ends.row(k) [length], `line_width` [output pixels]
+  /// wide, e.g. walls in 2D or the edges of a box in 3D.
+  void draw_segments(const Matrix<Dim>& starts, const Matrix<Dim>& ends, Colour colour, double line_width) {
+    if (starts.rows() != ends.rows()) {
+      throw std::invalid_argument("draw_segments: " + std::to_string(starts.rows()) + " starts but " +
+                                  std::to_string(ends.rows()) + " ends");
+    }
+    clear_if_pending();
+    begin_batch();
+    for (Index k = 0; k < starts.rows(); ++k) {
+      add_vertex(starts.row(k), colour);
+      add_vertex(ends.row(k), colour);
+    }
+    flush_lines(line_width);
+  }
+
+  /// The particles at the rows of `x` [length], all of radius `radius` [length] and one colour:
+  /// flat discs in 2D, shaded spheres in 3D.
+  void draw_particles(const Matrix<Dim>& x, double radius, Colour colour) {
+    clear_if_pending();
+    if constexpr (Dim == 2) {
+      draw_discs(x.rows(), radius, [&](Index i) { return Disc{x(i, 0), x(i, 1), radius, colour}; });
+    } else {
+      begin_spheres();
+      for (Index i = 0; i < x.rows(); ++i) draw_sphere(x.row(i), radius, colour);
+      end_spheres();
+    }
+  }
+
+  /// As above with colours[i] for particle i (e.g. fixed particles in another colour).
+  void draw_particles(const Matrix<Dim>& x, double radius, const std::vector<Colour>& colours) {
+    if (static_cast<Index>(colours.size()) != x.rows()) {
+      throw std::invalid_argument("draw_particles: " + std::to_string(colours.size()) + " colours for " +
+                                  std::to_string(x.rows()) + " particles");
+    }
+    clear_if_pending();
+    if constexpr (Dim == 2) {
+      draw_discs(x.rows(), radius, [&](Index i) { return Disc{x(i, 0), x(i, 1), radius, colours[i]}; });
+    } else {
+      begin_spheres();
+      for (Index i = 0; i < x.rows(); ++i) draw_sphere(x.row(i), radius, colours[i]);
+      end_spheres();
+    }
+  }
+
+  /// Finishes the frame and returns it at the output size, row 0 at the top. The reference stays
+  /// valid, and the image unchanged, until the next end_frame().
+  const Image& end_frame() {
+    clear_if_pending();
+    glFinish();
+    downsample();
+    last_frame_milliseconds_ =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame_start_).count();
+    return image_;
+  }
+
+  /// Whether the last frame copied its static circles from the cached band (draw_static_circles).
+  bool last_frame_used_band() const { return band_in_use_; }
+
+  /// Wall time from the last begin_frame() to its end_frame() [milliseconds].
+  double last_frame_milliseconds() const { return last_frame_milliseconds_; }
+
+ private:
+  static RendererSettings validated(const RendererSettings& settings) {
+    auto require = [](bool condition, const std::string& what) {
+      if (!condition) throw std::invalid_argument("RendererSettings: " + what);
+    };
+    require(settings.width > 0 && settings.height > 0, "width and height must be positive");
+    require(settings.supersample >= 1 && settings.supersample <= 4, "supersample must be in [1, 4]");
+    require(settings.circle_segments >= 8, "circle_segments must be at least 8");
+    require(settings.sphere_slices >= 6 && settings.sphere_stacks >= 4, "sphere mesh too coarse");
+    require(settings.ambient >= 0.0 && settings.ambient <= 1.0, "ambient must be in [0, 1]");
+    require(settings.light_direction.norm() > 0.0, "light_direction must be non-zero");
+    return settings;
+  }
+
+  /// The fixed-function state of a frame seen by `camera` (no clearing).
+  void set_up_camera(const Camera& camera) {
     context_.make_current();
     glViewport(0, 0, context_.width(), context_.height());
-    const Colour& b = settings_.background;
-    glClearColor(b.red / 255.0f, b.green / 255.0f, b.blue / 255.0f, 1.0f);
-    glClear(Dim == 3 ? GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT : GL_COLOR_BUFFER_BIT);
     glDisable(GL_LIGHTING);
     glDisable(GL_CULL_FACE);
     glShadeModel(GL_SMOOTH);
@@ -118,112 +269,29 @@ class Renderer {
     }
   }
 
-  /// Filled discs of one `radius` [length] at the rows of `centres` [length] (2D only), e.g. the
-  /// rigid obstacle circles.
-  void draw_circles(const Matrix<2>& centres, double radius, Colour colour) {
-    static_assert(Dim == 2, "draw_circles draws 2D discs; use draw_particles for spheres in 3D");
-    draw_discs(centres.rows(), radius, [&](Index i) { return Disc{centres(i, 0), centres(i, 1), radius, colour}; });
+  /// Clears the frame if begin_frame() has not been followed by a clear yet.
+  void clear_if_pending() {
+    if (clear_pending_) clear(false);
   }
 
-  /// Filled discs of radius radii[i] [length] at centres.row(i) [length] (2D only).
-  void draw_circles(const Matrix<2>& centres, const Eigen::VectorXd& radii, Colour colour) {
-    static_assert(Dim == 2, "draw_circles draws 2D discs; use draw_particles for spheres in 3D");
-    if (radii.size() != centres.rows()) {
-      throw std::invalid_argument("draw_circles: " + std::to_string(radii.size()) + " radii for " +
-                                  std::to_string(centres.rows()) + " centres");
-    }
-    draw_discs(centres.rows(), radii.size() ? radii.maxCoeff() : 0.0,
-               [&](Index i) { return Disc{centres(i, 0), centres(i, 1), radii[i], colour}; });
-  }
-
-  /// Every spring of `springs` as a line `line_width` [output pixels] wide between the positions
-  /// `x` [length] of its particles, coloured by its strain (|r| - L) / L with strain_colour():
-  /// blue compressed, light grey at rest length, red stretched, saturating at +-10 %.
-  void draw_springs(const Matrix<Dim>& x, const SpringList& springs, double line_width) {
-    if (springs.particle_count() != x.rows()) {
-      throw std::invalid_argument("draw_springs: spring list built for " + std::to_string(springs.particle_count()) +
-                                  " particles, positions for " + std::to_string(x.rows()));
-    }
-    begin_batch();
-    for (Index a = 0; a < springs.particle_count(); ++a) {
-      for (Index s = springs.offsets[a]; s < springs.offsets[a + 1]; ++s) {
-        const Index b = springs.other[s];
-        const double length = (x.row(b) - x.row(a)).norm();
-        const Colour colour = strain_colour((length - springs.rest_length[s]) / springs.rest_length[s]);
-        add_vertex(x.row(a), colour);
-        add_vertex(x.row(b), colour);
-      }
-    }
-    flush_lines(line_width);
-  }
-
-  /// Straight segments from starts.row(k) to ends.row(k) [length], `line_width` [output pixels]
-  /// wide, e.g. walls in 2D or the edges of a box in 3D.
-  void draw_segments(const Matrix<Dim>& starts, const Matrix<Dim>& ends, Colour colour, double line_width) {
-    if (starts.rows() != ends.rows()) {
-      throw std::invalid_argument("draw_segments: " + std::to_string(starts.rows()) + " starts but " +
-                                  std::to_string(ends.rows()) + " ends");
-    }
-    begin_batch();
-    for (Index k = 0; k < starts.rows(); ++k) {
-      add_vertex(starts.row(k), colour);
-      add_vertex(ends.row(k), colour);
-    }
-    flush_lines(line_width);
-  }
-
-  /// The particles at the rows of `x` [length], all of radius `radius` [length] and one colour:
-  /// flat discs in 2D, shaded spheres in 3D.
-  void draw_particles(const Matrix<Dim>& x, double radius, Colour colour) {
-    if constexpr (Dim == 2) {
-      draw_discs(x.rows(), radius, [&](Index i) { return Disc{x(i, 0), x(i, 1), radius, colour}; });
+  /// Clears to the background colour, or to transparent black when the frame goes over the band.
+  void clear(bool transparent) {
+    const Colour& b = settings_.background;
+    if (transparent) {
+      glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
     } else {
-      begin_spheres();
-      for (Index i = 0; i < x.rows(); ++i) draw_sphere(x.row(i), radius, colour);
-      end_spheres();
+      glClearColor(b.red / 255.0f, b.green / 255.0f, b.blue / 255.0f, 1.0f);
     }
+    glClear(Dim == 3 ? GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT : GL_COLOR_BUFFER_BIT);
+    clear_pending_ = false;
   }
 
-  /// As above with colours[i] for particle i (e.g. fixed particles in another colour).
-  void draw_particles(const Matrix<Dim>& x, double radius, const std::vector<Colour>& colours) {
-    if (static_cast<Index>(colours.size()) != x.rows()) {
-      throw std::invalid_argument("draw_particles: " + std::to_string(colours.size()) + " colours for " +
-                                  std::to_string(x.rows()) + " particles");
-    }
-    if constexpr (Dim == 2) {
-      draw_discs(x.rows(), radius, [&](Index i) { return Disc{x(i, 0), x(i, 1), radius, colours[i]}; });
-    } else {
-      begin_spheres();
-      for (Index i = 0; i < x.rows(); ++i) draw_sphere(x.row(i), radius, colours[i]);
-      end_spheres();
-    }
-  }
-
-  /// Finishes the frame and returns it at the output size, row 0 at the top. The reference stays
-  /// valid, and the image unchanged, until the next end_frame().
-  const Image& end_frame() {
-    glFinish();
-    downsample();
-    last_frame_milliseconds_ =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame_start_).count();
-    return image_;
-  }
-
-  /// Wall time from the last begin_frame() to its end_frame() [milliseconds].
-  double last_frame_milliseconds() const { return last_frame_milliseconds_; }
-
- private:
-  static RendererSettings validated(const RendererSettings& settings) {
-    auto require = [](bool condition, const std::string& what) {
-      if (!condition) throw std::invalid_argument("RendererSettings: " + what);
-    };
-    require(settings.width > 0 && settings.height > 0, "width and height must be positive");
-    require(settings.supersample >= 1 && settings.supersample <= 4, "supersample must be in [1, 4]");
-    require(settings.circle_segments >= 8, "circle_segments must be at least 8");
-    require(settings.sphere_slices >= 6 && settings.sphere_stacks >= 4, "sphere mesh too coarse");
-    require(settings.ambient >= 0.0 && settings.ambient <= 1.0, "ambient must be in [0, 1]");
-    require(settings.light_direction.norm() > 0.0, "light_direction must be non-zero");
-    return settings;
+  /// Source-over blending of colour, and destination alpha accumulating coverage
+  /// (a = a_src + (1 - a_src) a_dst), so that a frame drawn over transparent black holds
+  /// premultiplied colour and coverage for the CPU blend over the band.
+  void enable_blending() {
+    glEnable(GL_BLEND);
+    blend_func_separate_(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   }
 
   void build_unit_circle() {
@@ -385,8 +453,7 @@ class Renderer {
     glEnable(GL_TEXTURE_2D);
     glBindTexture(GL_TEXTURE_2D, disc_texture_);
     glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    enable_blending();
     glEnableClientState(GL_TEXTURE_COORD_ARRAY);
     glTexCoordPointer(2, GL_FLOAT, 0, tex_coords_.data());
     flush_batch(GL_QUADS);
@@ -409,8 +476,7 @@ class Renderer {
     if (smooth()) {
       glEnable(GL_LINE_SMOOTH);
       glHint(GL_LINE_SMOOTH_HINT, GL_NICEST);
-      glEnable(GL_BLEND);
-      glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+      enable_blending();
     }
     flush_batch(GL_LINES);
     if (smooth()) {
@@ -457,11 +523,142 @@ class Renderer {
   /// Box filter: each output pixel is the rounded mean of a supersample x supersample block of the
   /// RGBA buffer (rows bottom-up), written as RGB (rows top-down).
   void downsample() {
+    if (band_in_use_) {
+      composite_over_band();
+      return;
+    }
     switch (settings_.supersample) {
-      case 1: downsample_blocks<1>(); break;
+      case 1: copy_pixels(); break;
       case 2: downsample_blocks<2>(); break;
       case 3: downsample_blocks<3>(); break;
       default: downsample_blocks<4>(); break;
+    }
+  }
+
+  /// Supersample 1: the RGBA buffer (rows bottom-up) as RGB (rows top-down).
+  void copy_pixels() {
+    const std::size_t stride = static_cast<std::size_t>(context_.width()) * OsmesaContext::channels;
+    for (int row = 0; row < settings_.height; ++row) {
+      const std::uint8_t* in = context_.pixels() + static_cast<std::size_t>(settings_.height - 1 - row) * stride;
+      std::uint8_t* out = image_.row_data(row);
+      for (int column = 0; column < settings_.width; ++column) {
+        out[0] = in[0];
+        out[1] = in[1];
+        out[2] = in[2];
+        in += OsmesaContext::channels;
+        out += Image::channels;
+      }
+    }
+  }
+
+  /// The cached band of static discs: usable for this frame when supersample is 1, edges are
+  /// smooth, the discs and the camera's zoom and height are those the band was drawn for, and the
+  /// view lies inside the band at a whole number of pixels from its left edge. A new zoom or
+  /// set of discs is drawn into a new band on its second consecutive frame (a zooming camera does
+  /// not rebuild a band every frame).
+  bool band_usable(const Matrix<2>& centres, double radius, Colour colour) {
+    if (settings_.supersample != 1 || !smooth() || centres.rows() == 0) return false;
+    const bool same_discs = band_.centres.rows() == centres.rows() && band_.centres == centres &&
+                            band_.radius == radius && band_.colour == colour;
+    const bool same_view = band_.half_height == camera_.half_height && band_.centre_y == camera_.centre[1];
+    if (!same_discs || !same_view) {
+      const bool second_frame = candidate_.centres.rows() == centres.rows() && candidate_.centres == centres &&
+                                candidate_.radius == radius && candidate_.colour == colour &&
+                                candidate_.half_height == camera_.half_height &&
+                                candidate_.centre_y == camera_.centre[1];
+      candidate_.centres = centres;
+      candidate_.radius = radius;
+      candidate_.colour = colour;
+      candidate_.half_height = camera_.half_height;
+      candidate_.centre_y = camera_.centre[1];
+      if (!second_frame || !pixel_aligned() || !build_band(centres, radius, colour)) return false;
+    }
+    const double offset = (camera_left() - band_.left) * pixels_per_length_;
+    band_.offset = static_cast<long>(std::lround(offset));
+    return std::abs(offset - static_cast<double>(band_.offset)) <= band_alignment_pixels && band_.offset >= 0 &&
+           band_.offset + settings_.width <= band_.width;
+  }
+
+  double camera_left() const { return camera_.centre[0] - aspect() * camera_.half_height; }
+
+  /// Whether the camera's left edge is on the pixel grid of world x = 0.
+  bool pixel_aligned() const {
+    const double left = camera_left() * pixels_per_length_;
+    return std::abs(left - std::round(left)) <= band_alignment_pixels;
+  }
+
+  /// Draws the discs over the background into band_, from band_margin_pixels left of the leftmost
+  /// disc to as far right of the rightmost, tile by tile with cameras at whole pixels from the
+  /// current one; restores the current camera. False (no band) if the band would be wider than
+  /// max_band_pixels.
+  bool build_band(const Matrix<2>& centres, double radius, Colour colour) {
+    const double lo = centres.col(0).minCoeff() - radius, hi = centres.col(0).maxCoeff() + radius;
+    const double view_width = settings_.width / pixels_per_length_;
+    const double left_pixels = std::ceil((camera_left() - (lo - view_width)) * pixels_per_length_) + band_margin_pixels;
+    const double width_pixels = left_pixels + std::ceil((hi + view_width - camera_left()) * pixels_per_length_) + band_margin_pixels;
+    if (width_pixels > max_band_pixels) return false;
+    band_.width = static_cast<long>(width_pixels);
+    band_.left = camera_left() - left_pixels / pixels_per_length_;
+    band_.pixels.resize(static_cast<std::size_t>(band_.width) * settings_.height * Image::channels);
+    const Camera2D view = camera_;
+    const std::size_t stride = static_cast<std::size_t>(context_.width()) * OsmesaContext::channels;
+    for (long start = 0; start < band_.width; start += settings_.width) {
+      Camera2D tile = view;
+      tile.centre[0] = band_.left + (static_cast<double>(start) + 0.5 * settings_.width) / pixels_per_length_;
+      set_up_camera(tile);
+      clear(false);
+      draw_circles(centres, radius, colour);
+      glFinish();
+      const long columns = std::min<long>(settings_.width, band_.width - start);
+      for (int row = 0; row < settings_.height; ++row) {
+        const std::uint8_t* in = context_.pixels() + static_cast<std::size_t>(settings_.height - 1 - row) * stride;
+        std::uint8_t* out = band_.row(row) + static_cast<std::size_t>(start) * Image::channels;
+        for (long column = 0; column < columns; ++column) {
+          std::copy(in, in + Image::channels, out);
+          in += OsmesaContext::channels;
+          out += Image::channels;
+        }
+      }
+    }
+    camera_ = view;
+    set_up_camera(view);
+    clear_pending_ = true;
+    band_.centres = centres;
+    band_.radius = radius;
+    band_.colour = colour;
+    band_.half_height = view.half_height;
+    band_.centre_y = view.centre[1];
+    return true;
+  }
+
+  /// The frame drawn over transparent black (premultiplied colour c, coverage a, rows bottom-up)
+  /// over the band's part under the view: out = c + (1 - a) band, rounded; rows top-down.
+  void composite_over_band() {
+    const std::size_t stride = static_cast<std::size_t>(context_.width()) * OsmesaContext::channels;
+    for (int row = 0; row < settings_.height; ++row) {
+      const std::uint8_t* in = context_.pixels() + static_cast<std::size_t>(settings_.height - 1 - row) * stride;
+      const std::uint8_t* under = band_.row(row) + static_cast<std::size_t>(band_.offset) * Image::channels;
+      std::uint8_t* out = image_.row_data(row);
+      for (int column = 0; column < settings_.width; ++column) {
+        const unsigned alpha = in[3];
+        if (alpha == 0) {
+          out[0] = under[0];
+          out[1] = under[1];
+          out[2] = under[2];
+        } else if (alpha == 255) {
+          out[0] = in[0];
+          out[1] = in[1];
+          out[2] = in[2];
+        } else {
+          const unsigned rest = 255 - alpha;
+          for (int c = 0; c < 3; ++c) {
+            out[c] = static_cast<std::uint8_t>(std::min(255u, in[c] + (rest * under[c] + 127) / 255));
+          }
+        }
+        in += OsmesaContext::channels;
+        under += Image::channels;
+        out += Image::channels;
+      }
     }
   }
 
@@ -515,6 +712,30 @@ class Renderer {
   static constexpr int disc_texels = 64;             ///< half-width of the disc texture [texels]
   static constexpr double large_disc_pixels = 24.0;  ///< smooth discs above this radius are fans + rims [pixels]
   double pixels_per_length_ = 1.0;                   ///< 2D: drawing-buffer pixels per length this frame
+
+  /// The static discs drawn over the background at output resolution (draw_static_circles).
+  struct Band {
+    Matrix<2> centres;         ///< the discs it shows [length]
+    double radius = 0.0;       ///< [length]
+    Colour colour{};
+    double half_height = 0.0;  ///< the camera zoom it was drawn for [length]
+    double centre_y = 0.0;     ///< and the camera height [length]
+    double left = 0.0;         ///< world x of its left edge [length]
+    long width = 0;            ///< [pixels]
+    long offset = 0;           ///< this frame: band column under the view's first column [pixels]
+    std::vector<std::uint8_t> pixels;  ///< RGB rows, top-down, `width` pixels each
+    std::uint8_t* row(int r) { return pixels.data() + static_cast<std::size_t>(r) * width * Image::channels; }
+  };
+  Band band_;                    ///< the band in use
+  Band candidate_;               ///< the discs and view of the last frame that could not use band_
+  bool band_in_use_ = false;     ///< this frame is drawn over band_
+  bool clear_pending_ = false;   ///< begin_frame() called, frame not yet cleared
+  Camera2D camera_;              ///< 2D: this frame's camera
+  static constexpr double band_alignment_pixels = 1e-3;  ///< a "whole pixel" offset within this [pixels]
+  static constexpr double band_margin_pixels = 2.0;      ///< band beyond the discs' reach [pixels]
+  static constexpr double max_band_pixels = 16384.0;     ///< wider bands are not cached [pixels]
+  using BlendFuncSeparate = void (*)(GLenum, GLenum, GLenum, GLenum);
+  BlendFuncSeparate blend_func_separate_ = nullptr;  ///< glBlendFuncSeparate (GL 1.4) from OSMesa
   std::vector<std::uint16_t> row_sums_;              ///< downsampling: vertical sums of one row
   std::chrono::steady_clock::time_point frame_start_;
   double last_frame_milliseconds_ = 0.0;
