@@ -1,23 +1,28 @@
-// Render benchmark: 200 frames of a 2D lattice of 8 x 4 = 32 particles and 94 springs (structural
-// and both diagonals) resting over a row of 16 obstacle circles, at 1280 x 720 with the default
-// supersampling, written as PNGs through FrameSink.
+// Render benchmark: frames of a 2D lattice of 8 x 4 = 32 particles and 94 springs (structural
+// and both diagonals) sliding over a row of 16 overlapping obstacle circles, as in ex3_micro, at
+// 1280 x 720, the camera following the lattice by whole pixels (3 per frame) as FrameRecorder's does.
 //
-// Usage: render_benchmark [RESULTS.csv] [FRAMES_DIR] [SUPERSAMPLE]
-//   prints draw ms/frame with nothing else running (a first pass without writing), then for the
-//   pass through FrameSink draw ms/frame (begin_frame .. end_frame on this thread, now sharing the
-//   cores with the encoder), encode ms/frame (PNG on the worker thread), wait ms/frame (push
-//   blocked on a full queue) and wall ms/frame, and appends the same as one CSV row to RESULTS.csv
-//   if given. Frames go to FRAMES_DIR (default render_benchmark_frames in the current folder).
-//   SUPERSAMPLE (1 to 4) overrides the renderer's default of 2.
+// Usage: render_benchmark [RESULTS.csv] [FRAMES_DIR] [SUPERSAMPLE] [FRAMES]
+//   prints, side by side in one run: draw ms/frame with the circles drawn every frame
+//   (draw_circles) and from the renderer's cached band (draw_static_circles), nothing else
+//   running; PNG encoding ms/frame and KB/frame at compression levels 1 (run_deflate, the
+//   default), 2 and 6 (libdeflate) on one thread; then the pass through FrameSink (its default
+//   level and two encoder threads): draw ms/frame on this thread, encode ms/frame per worker,
+//   wait ms/frame (push blocked on a full queue) and wall ms/frame. Appends the same as one CSV
+//   row to RESULTS.csv if given. Frames go to FRAMES_DIR (default render_benchmark_frames in the
+//   current folder). SUPERSAMPLE (1 to 4) overrides the renderer's default of 1 (the band is
+//   used at 1 only); FRAMES (default 200) the frame count.
 
 #include <springs/render.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -63,42 +68,71 @@ int main(int argc, char** argv) {
   try {
     const std::string csv_path = argc > 1 ? argv[1] : "";
     const std::string frames_dir = argc > 2 ? argv[2] : "render_benchmark_frames";
-    const int frame_count = 200;
+    const int frame_count = argc > 4 ? std::stoi(argv[4]) : 200;
+    if (frame_count < 1) throw std::invalid_argument("FRAMES must be at least 1");
     const double particle_radius = 0.12;  // [length]
-    const double circle_radius = 0.3;     // [length]
-    const double spring_width = 3.0;      // [pixels]
+    const double circle_radius = 1.0;     // [length], ex3's R
+    const double spring_width = 2.0;      // [pixels], as FrameRecorder draws them
 
     const SpringList springs = lattice_springs();
     Matrix<2> x(columns * rows, 2);
     Matrix<2> circles(16, 2);
-    for (int c = 0; c < 16; ++c) circles.row(c) << (c - 7.5) * 0.65, 0.2;
+    for (int c = 0; c < 16; ++c) circles.row(c) << (c - 7.5), -1.0;  // ex3's pitch 1, one R under the lattice
 
     RendererSettings settings;
     if (argc > 3) settings.supersample = std::stoi(argv[3]);
     Renderer<2> renderer(settings);
     Camera2D camera;
-    camera.fit(Vector2(-6.0, -0.5), Vector2(6.0, 5.0), 0.3, renderer.aspect());
+    camera.half_height = 3.6;  // [length]
+    const double pixels_per_length = renderer.height() / (2.0 * camera.half_height);
 
-    const auto draw_frame = [&](int k) -> const Image& {
+    const auto draw_frame = [&](int k, bool band) -> const Image& {
       lattice_positions(k, x);
+      camera.centre = Vector2(3.0 * k / pixels_per_length, 1.5);
+      x.col(0).array() += camera.centre[0];
       renderer.begin_frame(camera);
-      renderer.draw_circles(circles, circle_radius, colours::obstacle);
+      if (band) {
+        renderer.draw_static_circles(circles, circle_radius, colours::obstacle);
+      } else {
+        renderer.draw_circles(circles, circle_radius, colours::obstacle);
+      }
       renderer.draw_springs(x, springs, spring_width);
       renderer.draw_particles(x, particle_radius, colours::particle);
       return renderer.end_frame();
     };
+    const auto draw_alone = [&](bool band) {
+      double total = 0.0;  // [milliseconds]
+      for (int k = 0; k < frame_count; ++k) {
+        draw_frame(k, band);
+        total += renderer.last_frame_milliseconds();
+      }
+      return total / frame_count;
+    };
+    const double draw_every_frame = draw_alone(false);
+    const double draw_band = draw_alone(true);
 
-    double draw_alone = 0.0;  // [milliseconds]
-    for (int k = 0; k < frame_count; ++k) {
-      draw_frame(k);
-      draw_alone += renderer.last_frame_milliseconds();
+    std::filesystem::create_directories(frames_dir);
+    const int levels[3] = {1, 2, 6};
+    double encode_ms[3] = {}, encode_kb[3] = {};
+    const int encoded_frames = std::min(frame_count, 40);
+    for (int l = 0; l < 3; ++l) {
+      PngEncoder encoder(levels[l]);
+      const std::string path = (std::filesystem::path(frames_dir) / ("level_" + std::to_string(levels[l]) + ".png")).string();
+      for (int k = 0; k < encoded_frames; ++k) {
+        const Image& image = draw_frame(k * frame_count / encoded_frames, true);
+        const auto start = std::chrono::steady_clock::now();
+        encoder.write(path, image);
+        encode_ms[l] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        encode_kb[l] += static_cast<double>(std::filesystem::file_size(path)) / 1024.0;
+      }
+      encode_ms[l] /= encoded_frames;
+      encode_kb[l] /= encoded_frames;
     }
-    draw_alone /= frame_count;
 
     const auto wall_start = std::chrono::steady_clock::now();
     FrameSink sink(frames_dir);
     for (int k = 0; k < frame_count; ++k) {
-      const Image& image = draw_frame(k);
+      const Image& image = draw_frame(k, true);
       sink.push(image, renderer.last_frame_milliseconds());
     }
     sink.finish();
@@ -109,9 +143,16 @@ int main(int argc, char** argv) {
     std::printf("render_benchmark: %lld frames %dx%d supersample %d, %d particles, %lld springs, 16 circles\n",
                 t.frames, renderer.width(), renderer.height(), renderer.settings().supersample, columns * rows,
                 static_cast<long long>(springs.size()));
-    std::printf("  draw   %.2f ms/frame alone (no encoder running)\n", draw_alone);
-    std::printf("  draw   %.2f ms/frame (render thread, encoder running)\n", t.draw_per_frame());
-    std::printf("  encode %.2f ms/frame (PNG worker)\n", t.encode_per_frame());
+    std::printf("  draw   %.2f ms/frame alone, circles drawn every frame\n", draw_every_frame);
+    std::printf("  draw   %.2f ms/frame alone, circles from the cached band (%.2fx)\n", draw_band,
+                draw_every_frame / draw_band);
+    for (int l = 0; l < 3; ++l) {
+      std::printf("  png    level %d: %.2f ms/frame, %.0f KB/frame (one thread, %d frames)\n", levels[l], encode_ms[l],
+                  encode_kb[l], encoded_frames);
+    }
+    std::printf("  through FrameSink (level %d, 2 encoder threads):\n", default_png_compression_level);
+    std::printf("  draw   %.2f ms/frame (render thread, encoders running)\n", t.draw_per_frame());
+    std::printf("  encode %.2f ms/frame (per PNG worker)\n", t.encode_per_frame());
     std::printf("  wait   %.2f ms/frame (push blocked on a full queue)\n", t.wait_milliseconds / t.frames);
     std::printf("  wall   %.2f ms/frame\n", wall / t.frames);
     if (!csv_path.empty()) {
@@ -119,12 +160,15 @@ int main(int argc, char** argv) {
       std::ofstream csv(csv_path, std::ios::app);
       if (!csv) throw std::runtime_error("cannot open '" + csv_path + "' for writing");
       if (new_file) {
-        csv << "frames,width,height,supersample,draw_alone_ms_per_frame,draw_ms_per_frame,encode_ms_per_frame,"
-               "wait_ms_per_frame,wall_ms_per_frame\n";
+        csv << "frames,width,height,supersample,draw_every_frame_ms_per_frame,draw_band_ms_per_frame,"
+               "png1_ms_per_frame,png1_kb_per_frame,png2_ms_per_frame,png2_kb_per_frame,png6_ms_per_frame,"
+               "png6_kb_per_frame,draw_ms_per_frame,encode_ms_per_frame,wait_ms_per_frame,wall_ms_per_frame\n";
       }
       csv << t.frames << ',' << renderer.width() << ',' << renderer.height() << ',' << renderer.settings().supersample
-          << ',' << draw_alone << ',' << t.draw_per_frame() << ',' << t.encode_per_frame() << ','
-          << t.wait_milliseconds / t.frames << ',' << wall / t.frames << '\n';
+          << ',' << draw_every_frame << ',' << draw_band;
+      for (int l = 0; l < 3; ++l) csv << ',' << encode_ms[l] << ',' << encode_kb[l];
+      csv << ',' << t.draw_per_frame() << ',' << t.encode_per_frame() << ',' << t.wait_milliseconds / t.frames << ','
+          << wall / t.frames << '\n';
     }
     return 0;
   } catch (const std::exception& error) {

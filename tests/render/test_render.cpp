@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -225,6 +226,38 @@ TEST_CASE("write_png then read_png gives back the same bytes", "[render][png]") 
   const Image back = read_png(path);
   REQUIRE(back.size_bytes() == frame.size_bytes());
   CHECK(std::equal(back.data(), back.data() + back.size_bytes(), frame.data()));
+}
+
+TEST_CASE("level 1 (run_deflate) PNGs decode to the same pixels", "[render][png]") {
+  // libpng's inflate checks the fixed-Huffman codes, match lengths and distances and the Adler-32
+  // of every stream; the images mix flat runs (long matches against the previous pixel), repeated
+  // rows (matches against the row above), noise (literals) and the edges of runs.
+  const std::filesystem::path directory = fresh_directory("run_deflate");
+  std::mt19937 random(12);
+  for (int k = 0; k < 20; ++k) {
+    const int width = 1 + static_cast<int>(random() % 300), height = 1 + static_cast<int>(random() % 40);
+    Image image(width, height, colours::background);
+    for (int row = 0; row < height; ++row) {
+      if (row > 0 && random() % 3 == 0) {  // a copy of the row above
+        std::copy(image.row_data(row - 1), image.row_data(row - 1) + image.stride(), image.row_data(row));
+        continue;
+      }
+      for (int column = 0; column < width; ++column) {
+        const auto r = random();
+        if (r % 4 == 0) image.set_pixel(column, row, Colour{static_cast<std::uint8_t>(r >> 8), static_cast<std::uint8_t>(r >> 16), static_cast<std::uint8_t>(r >> 24)});
+        if (r % 4 == 1) image.set_pixel(column, row, colours::obstacle);
+      }
+    }
+    const std::string path = (directory / ("image_" + std::to_string(k) + ".png")).string();
+    write_png(path, image, 1);
+    INFO("image " << k << ": " << width << " x " << height);
+    CHECK(read_png(path) == image);
+  }
+  // Rows longer than deflate's 32 KiB window: matches against the previous pixel only.
+  Image wide(11000, 3, colours::particle);
+  wide.set_pixel(5000, 1, colours::stretched);
+  write_png((directory / "wide.png").string(), wide, 1);
+  CHECK(read_png((directory / "wide.png").string()) == wide);
 }
 
 TEST_CASE("PNG errors name the file", "[render][png]") {

@@ -3,6 +3,7 @@
 /// PngEncoder / write_png: 8-bit RGB PNG files, deflated with libdeflate; read_png through libpng.
 
 #include <springs/render/image.hpp>
+#include <springs/render/run_deflate.hpp>
 
 #include <libdeflate.h>
 #include <png.h>
@@ -18,10 +19,11 @@
 
 namespace springs::render {
 
-/// libdeflate level write_png uses by default (0 = store, 12 = smallest). Measured on ex3 frames
-/// (1280x720, no row filter; benchmarks/render_benchmark.cpp prints it): level 2 deflates a frame
-/// in about half the time of zlib level 1 through libpng, and a little smaller.
-inline constexpr int default_png_compression_level = 2;
+/// Compression levels of PngEncoder and write_png: 0 stores; 1 is run_deflate (matches against
+/// the previous pixel and the row above only, fixed Huffman codes: the fastest, larger files);
+/// 2 to 12 are libdeflate's levels (12 the smallest). The default is 1, for frames: measured on
+/// ex3 frames (1280x720) by benchmarks/render_benchmark.cpp, see the README's "Frames and video".
+inline constexpr int default_png_compression_level = 1;
 inline constexpr int max_png_compression_level = 12;  ///< libdeflate's largest level
 
 namespace detail {
@@ -82,12 +84,13 @@ inline bool decode_png(std::FILE* file, Image& image, PngErrorMessage& error) {
 class PngEncoder {
  public:
   /// `compression_level` in [0, max_png_compression_level]: 0 stores, higher is smaller and slower.
-  explicit PngEncoder(int compression_level = default_png_compression_level) {
+  explicit PngEncoder(int compression_level = default_png_compression_level) : level_(compression_level) {
     if (compression_level < 0 || compression_level > max_png_compression_level) {
       throw std::invalid_argument("PngEncoder: compression level must be in [0, " +
                                   std::to_string(max_png_compression_level) + "], got " +
                                   std::to_string(compression_level));
     }
+    if (level_ == 1) return;  // run_deflate needs no compressor
     compressor_ = libdeflate_alloc_compressor(compression_level);
     if (compressor_ == nullptr) throw std::runtime_error("PngEncoder: libdeflate_alloc_compressor failed");
   }
@@ -130,15 +133,21 @@ class PngEncoder {
       out[0] = 0;  // filter type None
       std::memcpy(out + 1, image.row_data(row), stride);
     }
-    const std::size_t bound = libdeflate_zlib_compress_bound(compressor_, rows_.size());
-    if (deflated_.size() < bound) deflated_.resize(bound);
-    deflated_size_ = libdeflate_zlib_compress(compressor_, rows_.data(), rows_.size(), deflated_.data(), bound);
+    if (level_ == 1) {
+      const std::size_t bound = run_deflate_bound(rows_.size());
+      if (deflated_.size() < bound) deflated_.resize(bound);
+      const std::size_t row = stride + 1 <= 32768 ? stride + 1 : 0;  // deflate reaches 32 KiB back
+      deflated_size_ = run_deflate(rows_.data(), rows_.size(), Image::channels, row, deflated_.data());
+    } else {
+      const std::size_t bound = libdeflate_zlib_compress_bound(compressor_, rows_.size());
+      if (deflated_.size() < bound) deflated_.resize(bound);
+      deflated_size_ = libdeflate_zlib_compress(compressor_, rows_.data(), rows_.size(), deflated_.data(), bound);
+    }
     if (deflated_size_ == 0) throw std::runtime_error("write_png: libdeflate could not compress the image");
     if (deflated_size_ > 0x7fffffffu) throw std::runtime_error("write_png: image too large for one PNG chunk");
 
-    head_.clear();
     static constexpr std::uint8_t signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-    head_.insert(head_.end(), signature, signature + 8);
+    head_.assign(signature, signature + 8);
     std::uint8_t header[13];
     put_u32(header, static_cast<std::uint32_t>(image.width()));
     put_u32(header + 4, static_cast<std::uint32_t>(image.height()));
@@ -176,14 +185,16 @@ class PngEncoder {
     put_u32(out.data() + start + 8 + size, static_cast<std::uint32_t>(libdeflate_crc32(0, out.data() + start + 4, size + 4)));
   }
 
-  libdeflate_compressor* compressor_ = nullptr;
+  int level_;
+  libdeflate_compressor* compressor_ = nullptr;  ///< levels other than 1
   std::vector<std::uint8_t> rows_;      ///< filter byte + RGB bytes of each row: the data deflated
   std::vector<std::uint8_t> deflated_;  ///< the zlib stream (its first deflated_size_ bytes)
   std::size_t deflated_size_ = 0;
   std::vector<std::uint8_t> head_, tail_;
 };
 
-/// Writes `image` to `path` as an 8-bit RGB PNG at `compression_level` (0 = store, 12 = smallest)
+/// Writes `image` to `path` as an 8-bit RGB PNG at `compression_level` (0 to 12, see
+/// default_png_compression_level)
 /// with no row filter (PngEncoder::write; for many frames keep one PngEncoder instead).
 inline void write_png(const std::string& path, const Image& image,
                       int compression_level = default_png_compression_level) {
