@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -632,33 +633,41 @@ class Renderer {
   }
 
   /// The frame drawn over transparent black (premultiplied colour c, coverage a, rows bottom-up)
-  /// over the band's part under the view: out = c + (1 - a) band, rounded; rows top-down.
+  /// over the band's part under the view: out = c + (1 - a) band, rounded; rows top-down. Each row
+  /// starts as a copy of the band; then pairs of pixels are tested for any coverage with one 8-byte
+  /// load (most of a frame is uncovered), and only covered pixels are blended.
   void composite_over_band() {
     const std::size_t stride = static_cast<std::size_t>(context_.width()) * OsmesaContext::channels;
+    static constexpr std::uint8_t alpha_bytes[8] = {0, 0, 0, 255, 0, 0, 0, 255};
+    std::uint64_t alpha_mask;  // the alpha bytes of two RGBA pixels, in this machine's byte order
+    std::memcpy(&alpha_mask, alpha_bytes, 8);
+    const int width = settings_.width;
     for (int row = 0; row < settings_.height; ++row) {
       const std::uint8_t* in = context_.pixels() + static_cast<std::size_t>(settings_.height - 1 - row) * stride;
       const std::uint8_t* under = band_.row(row) + static_cast<std::size_t>(band_.offset) * Image::channels;
       std::uint8_t* out = image_.row_data(row);
-      for (int column = 0; column < settings_.width; ++column) {
-        const unsigned alpha = in[3];
-        if (alpha == 0) {
-          out[0] = under[0];
-          out[1] = under[1];
-          out[2] = under[2];
-        } else if (alpha == 255) {
-          out[0] = in[0];
-          out[1] = in[1];
-          out[2] = in[2];
-        } else {
-          const unsigned rest = 255 - alpha;
-          for (int c = 0; c < 3; ++c) {
-            out[c] = static_cast<std::uint8_t>(std::min(255u, in[c] + (rest * under[c] + 127) / 255));
-          }
+      std::memcpy(out, under, static_cast<std::size_t>(width) * Image::channels);
+      for (int column = 0; column < width; column += 2) {
+        if (column + 1 < width) {
+          std::uint64_t pair;
+          std::memcpy(&pair, in + static_cast<std::size_t>(column) * OsmesaContext::channels, 8);
+          if ((pair & alpha_mask) == 0) continue;
         }
-        in += OsmesaContext::channels;
-        under += Image::channels;
-        out += Image::channels;
+        for (int c = column; c < std::min(column + 2, width); ++c) {
+          blend_pixel(in + static_cast<std::size_t>(c) * OsmesaContext::channels,
+                      out + static_cast<std::size_t>(c) * Image::channels);
+        }
       }
+    }
+  }
+
+  /// out = c + (1 - a) out for one premultiplied RGBA pixel `in` over the RGB pixel `out`.
+  static void blend_pixel(const std::uint8_t* in, std::uint8_t* out) {
+    const unsigned alpha = in[3];
+    if (alpha == 0) return;
+    const unsigned rest = 255 - alpha;
+    for (int c = 0; c < 3; ++c) {
+      out[c] = static_cast<std::uint8_t>(std::min(255u, in[c] + (rest * out[c] + 127) / 255));
     }
   }
 
