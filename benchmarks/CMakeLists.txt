@@ -3,6 +3,14 @@ if(SPRINGS_HAVE_RENDER)
   add_executable(render_benchmark render_benchmark.cpp)
   target_link_libraries(render_benchmark PRIVATE springs::render)
   target_compile_options(render_benchmark PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
+  if(SPRINGS_BUILD_TESTS)
+    add_test(NAME benchmark.render_smoke
+      COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:render_benchmark>
+        "-DARGS=${CMAKE_CURRENT_BINARY_DIR}/render_smoke_frames|1|4"
+        -DCSV=${CMAKE_CURRENT_BINARY_DIR}/render_smoke.csv
+        "-DHEADER=frames,width,height,supersample,draw_every_frame_ms_per_frame,draw_band_ms_per_frame"
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/run_benchmark_smoke.cmake)
+  endif()
 endif()
 
 # SPRINGS_NATIVE compiles the throughput and work-precision benchmarks for this machine's

@@ -445,14 +445,19 @@ ImageDifference image_difference(const Image& a, const Image& b, const BandScene
   return result;
 }
 
+/// Two renderers of 320 x 180 for BandScene, one drawing it with the band and one without, and a
+/// camera of half height 1 (90 pixels per length).
+struct BandFixture {
+  BandScene scene;
+  Renderer<2> cached{small_settings(320, 180)}, direct{small_settings(320, 180)};
+  Camera2D camera;
+  double pixels_per_length = 90.0;
+  BandFixture() { camera.half_height = 180 / (2.0 * pixels_per_length); }
+};
+
 }  // namespace
 
-TEST_CASE("static circles from the cached band match drawing them every frame", "[render][band]") {
-  const BandScene scene;
-  Renderer<2> cached(small_settings(320, 180)), direct(small_settings(320, 180));
-  Camera2D camera;
-  camera.half_height = 1.0;
-  const double pixels_per_length = 180 / (2.0 * camera.half_height);
+TEST_CASE_METHOD(BandFixture, "static circles from the cached band match drawing them every frame", "[render][band]") {
   int band_frames = 0;
   // The camera moves right by whole pixels, as FrameRecorder's following camera does.
   for (int shift : {0, 7, 13, 40, 95, 96, 150}) {
@@ -480,12 +485,7 @@ TEST_CASE("static circles from the cached band match drawing them every frame", 
   CHECK(band_frames == 6);
 }
 
-TEST_CASE("the band is not used off the pixel grid, and a new zoom builds a new one", "[render][band]") {
-  const BandScene scene;
-  Renderer<2> cached(small_settings(320, 180)), direct(small_settings(320, 180));
-  Camera2D camera;
-  camera.half_height = 1.0;
-  const double pixels_per_length = 180 / (2.0 * camera.half_height);
+TEST_CASE_METHOD(BandFixture, "the band is not used off the pixel grid, and a new zoom builds a new one", "[render][band]") {
   for (int k = 0; k < 2; ++k) draw_band_scene(cached, scene, camera, true);
   REQUIRE(cached.last_frame_used_band());
   // Half a pixel off the grid: drawn as draw_circles() draws them, so exactly the direct image.
