@@ -1,7 +1,8 @@
 // Throughput of the spring force kernel and of the full leap-frog step on 2D lattices from the
 // ex3 size (8 x 4 = 32 particles, 94 springs) to 1000 x 1000 (10^6 particles, ~4 x 10^6 springs)
 // and 3D lattices from the ex4 object (8 x 4 x 4) to 100 x 100 x 100 (~1.3 x 10^7 springs), on 1
-// and 2 threads, double precision, kd > 0, gravity on, no collisions. Beside the library, in the
+// and 2 threads, double precision, kd > 0, gravity on, no collisions (then the ex3 and bonus 1
+// objects on their floors, with contacts). Beside the library, in the
 // same run, a plain loop of the same step (written below: one loop over the springs, one fused
 // kick + drift + force-reset loop), and the machine's limits: the STREAM triad bandwidth and
 // the cost of the square root and divide each spring needs.
@@ -11,16 +12,18 @@
 //                 up to a side of N / 10
 //   --seconds S   measuring time per configuration (default 1.0), split into 7 repetitions;
 //                 the table reports the best and the median repetition.
-//   --lattice L   only the lattice named L (e.g. 8x4, 1000x1000, 22x22x22)
+//   --lattice L   only the lattice named L (e.g. 8x4, 1000x1000, 22x22x22, ex3-slide, bonus1-slide)
 //   --run N       with --lattice: no timing, only N library steps of that lattice on one thread
 //                 (for whole-process CPU-time pairs against the peer, e.g. /usr/bin/time)
 // Prints a table and writes one CSV row per (lattice, threads, kernel) to RESULTS.csv. Kernels:
 // force (SpringForce::accumulate), step (LeapFrog::step, fused), plain (the loop below), auto:N
-// (the step with SpringForce's own thread choice, N threads).
+// (the step with SpringForce's own thread choice, N threads); for the sliding objects on their
+// floors (ex3-slide, bonus1-slide; see measure_slide) step (fused) and passes (unfused).
 
 #include "perturbed_lattice.hpp"
 
 #include <springs/integrators/leapfrog.hpp>
+#include <springs/scenes/sliding_object.hpp>
 
 #include <Eigen/Core>
 
@@ -34,6 +37,7 @@
 #include <fstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 using namespace springs;
@@ -266,6 +270,66 @@ void measure(const std::array<long, Dim>& counts, const Limits& limits, double s
   }
 }
 
+/// The sliding objects of exercise 3 (8 x 4 on 16 circles) and bonus 1 (8 x 4 x 4 on a 16 x 8
+/// sphere floor), thrown at v0 = 7 along x and vy0 = -1 so that the floor is in contact from the
+/// start: per call the state at t = 0 is restored and `slide_steps` leap-frog steps of dt = 2e-3
+/// (exercise 3's) are taken, by LeapFrog::step ("step": fused with the per-particle contacts)
+/// and by the separate passes kick, drift, colliders.apply, forces ("passes"; in the plain
+/// columns). Both give the same bits (tests/test_fused_step.cpp); the time is per step.
+constexpr int slide_steps = 500;
+
+template <int Dim, class Floor>
+void measure_slide(const char* name, double seconds, std::ofstream& csv) {
+  scenes::SlidingObjectDefinition d;
+  d.v0 = 7.0;
+  d.vy0 = -1.0;
+  d.kd = 0.1;
+  if constexpr (Dim == 3) d.layers = 4;
+  auto model = scenes::make_sliding_object<Dim, Floor>(d);
+  const double dt = 2e-3;
+  LeapFrog leapfrog;
+  leapfrog.start(model, dt);
+  auto& s = model.system;
+  auto& floor = model.colliders.template get<Floor>();
+  const Matrix<Dim> x0 = s.x, v0 = s.v, f0 = s.f;
+  auto restore = [&] {
+    s.x = x0;
+    s.v = v0;
+    s.f = f0;
+    floor.reset_counters();
+  };
+  auto fused = [&] {
+    restore();
+    for (int n = 0; n < slide_steps; ++n) leapfrog.step(model, dt);
+  };
+  auto passes = [&] {
+    restore();
+    for (int n = 0; n < slide_steps; ++n) {
+      s.v.noalias() += dt * (s.inverse_mass.asDiagonal() * s.f);
+      s.x.noalias() += dt * s.v;
+      model.colliders.apply(s, dt);
+      model.compute_forces();
+    }
+  };
+  fused();
+  const long contacts = floor.contacts;
+  const Timing step = time_calls(fused, seconds), plain = time_calls(passes, seconds);
+  const double n = static_cast<double>(s.size());
+  const double springs = static_cast<double>(model.forces.template get<SpringForce>().springs.size());
+  for (const auto& [kernel, t] : {std::pair<const char*, Timing>{"step", step}, {"passes", plain}}) {
+    const double best = t.best / slide_steps, median = t.median / slide_steps, cpu = t.cpu_best / slide_steps;
+    std::printf("%-13s %9.0f %9.0f %3d %-6s %13.1f %13.1f %11.1f %11s %7s %8.2f %13.1f %8.2f\n", name, n, springs, 1,
+                kernel, best, median, springs / best * 1e3, "-", "-", plain.median / t.median, cpu,
+                plain.cpu_best / t.cpu_best);
+    if (csv) {
+      csv << Dim << ',' << name << ',' << n << ',' << springs << ",1," << kernel << ',' << best << ',' << median << ','
+          << springs / best * 1e9 << ',' << springs / median * 1e9 << ",0,0,0,0," << plain.median / slide_steps << ','
+          << cpu << ',' << plain.cpu_best / slide_steps << '\n';
+    }
+  }
+  std::printf("%-13s (%ld contacts in the %d steps of each call)\n", name, contacts, slide_steps);
+}
+
 /// --run: `steps` library steps of one lattice on one thread, untimed; prints a checksum so the
 /// work cannot be skipped.
 template <int Dim>
@@ -346,5 +410,7 @@ int main(int argc, char** argv) {
     if (!only.empty() && only != shape_name(shape.data(), 3)) continue;
     if (shape[0] == 8 || shape[0] * 10 <= max_side) measure<3>(shape, limits, seconds, csv);
   }
+  if (only.empty() || only == "ex3-slide") measure_slide<2, CircleSurface>("ex3-slide", seconds, csv);
+  if (only.empty() || only == "bonus1-slide") measure_slide<3, SphereFloor>("bonus1-slide", seconds, csv);
   return 0;
 }

@@ -1,13 +1,16 @@
 // The fused leap-frog step (SpringForce::fused_leapfrog_step, chosen by LeapFrog::step for
-// springs + gravity without colliders) against the same step taken pass by pass (kick, drift,
-// f = 0, springs, gravity): the same arithmetic in the same order, so the same bits, on 2D and 3D
-// lattices with uniform and non-uniform springs, fixed particles, and 1, 2 or 3 threads.
+// springs + gravity without colliders or with per-particle ones) against the same step taken pass
+// by pass (kick, drift, contacts, f = 0, springs, gravity): the same arithmetic in the same order,
+// so the same bits, on 2D and 3D lattices with uniform and non-uniform springs, fixed particles,
+// and 1, 2 or 3 threads, and on the sliding objects of exercises 3, 4 and bonus 1 on their floors.
+#include <springs/colliders/marble_contact.hpp>
 #include <springs/forces/force_set.hpp>
 #include <springs/forces/gravity.hpp>
 #include <springs/forces/spring_force.hpp>
 #include <springs/integrators/leapfrog.hpp>
 #include <springs/model.hpp>
 #include <springs/scenes/lattice.hpp>
+#include <springs/scenes/sliding_object.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -110,4 +113,72 @@ TEST_CASE("fused leap-frog step equals the pass-by-pass step on 3D lattices", "[
       check_fused<SpringsOnly<3>, 3>(counts, mixed);
     }
   }
+}
+
+namespace {
+
+/// `steps` leap-frog steps of a sliding object pass by pass: kick, drift, the floor's contacts
+/// over all particles (colliders.apply), forces (the unfused order of LeapFrog::step).
+template <class M>
+void passes_with_floor(M& m, double dt, int steps) {
+  auto& s = m.system;
+  for (int n = 0; n < steps; ++n) {
+    s.v.noalias() += dt * (s.inverse_mass.asDiagonal() * s.f);
+    s.x.noalias() += dt * s.v;
+    m.colliders.apply(s, dt);
+    m.compute_forces();
+  }
+}
+
+/// A sliding object thrown down onto its floor (vy0 < 0, so it is in contact within a few
+/// steps) steps fused and pass by pass: the same x, v, f, contact count and impulse, bit for bit.
+/// On two threads the fused step declines (the contacts would run out of order) and LeapFrog
+/// takes the passes: the same bits too.
+template <int Dim, class Floor>
+void check_fused_slide(const scenes::SlidingObjectDefinition& d) {
+  using M = scenes::SlidingModel<Dim, Floor>;
+  const double dt = 2e-3;
+  const int steps = 300;
+  M reference = scenes::make_sliding_object<Dim, Floor>(d);
+  LeapFrog leapfrog;
+  leapfrog.start(reference, dt);
+  const M start = reference;
+  passes_with_floor(reference, dt, steps);
+  const Floor& floor = reference.colliders.template get<Floor>();
+  REQUIRE(floor.contacts > 10);  // the floor did act: the test compares contacts, not free flight
+  for (int threads : {1, 2}) {
+    INFO("threads = " << threads);
+    M fused = start;
+    auto& force = fused.forces.template get<SpringForce>();
+    force.threads = threads;
+    force.springs_per_thread = 0;
+    CHECK(detail::FusedLeapFrog<M>::step(fused, dt) == (threads == 1));  // fused on one thread only
+    if (threads > 1) passes_with_floor(fused, dt, 1);
+    for (int n = 1; n < steps; ++n) leapfrog.step(fused, dt);
+    CHECK((fused.system.x.array() == reference.system.x.array()).all());
+    CHECK((fused.system.v.array() == reference.system.v.array()).all());
+    CHECK((fused.system.f.array() == reference.system.f.array()).all());
+    const Floor& fused_floor = fused.colliders.template get<Floor>();
+    CHECK(fused_floor.contacts == floor.contacts);
+    CHECK((fused_floor.impulse.array() == floor.impulse.array()).all());
+  }
+}
+
+}  // namespace
+
+static_assert(detail::FusedLeapFrog<scenes::SlidingModel<2, CircleSurface>>::applies &&
+              detail::FusedLeapFrog<scenes::SlidingModel<3, SphereFloor>>::applies &&
+              detail::FusedLeapFrog<scenes::SlidingModel<3, CircleSurface>>::applies);
+static_assert(!detail::FusedLeapFrog<Model<2, ForceSet<SpringForce, Gravity>, ColliderSet<MarbleContact>>>::applies,
+              "a marble moves several particles at once: no per-particle contact, not fused");
+
+TEST_CASE("fused leap-frog step with a floor equals kick, drift, contacts, forces", "[fused_step]") {
+  scenes::SlidingObjectDefinition d;  // exercise 3: 8 x 4 object, 16 circles
+  d.v0 = 7.0;
+  d.vy0 = -2.0;
+  d.kd = 0.5;
+  SECTION("2D, circles") { check_fused_slide<2, CircleSurface>(d); }
+  d.layers = 4;  // the ex4 / bonus 1 object, 8 x 4 x 4
+  SECTION("3D, spheres") { check_fused_slide<3, SphereFloor>(d); }
+  SECTION("3D, cylinders") { check_fused_slide<3, CircleSurface>(d); }
 }

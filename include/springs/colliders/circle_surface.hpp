@@ -106,21 +106,32 @@ struct CircleSurface {
 
   template <int Dim>
   void apply(ParticleSystem<Dim>& s, double /*dt*/) {
-    const double top_y = top();
-    for (Index i = 0; i < s.size(); ++i) {
-      if (s.is_fixed(i) || s.x(i, 1) >= top_y) continue;  // above every circle: no contact possible
-      bool inside = false;
-      for (int pass = 0; pass < max_passes; ++pass) {
-        const Index k = deepest_circle(s.x(i, 0), s.x(i, 1));
-        inside = k >= 0;
-        if (!inside) break;
-        resolve(s, i, k);
-      }
-      if (inside && is_inside(s.x(i, 0), s.x(i, 1))) lift_onto_surface(s, i);
-    }
+    for (Index i = 0; i < s.size(); ++i) apply_particle(s, i);
+  }
+
+  /// The contact of particle i alone: reads and changes only its x and v (and the counters), so
+  /// a fused step may run it per particle, in index order, right after that particle's drift
+  /// (SpringForce::fused_leapfrog_step) with the same result as apply().
+  template <int Dim>
+  void apply_particle(ParticleSystem<Dim>& s, Index i) {
+    if (s.x(i, 1) >= top() || s.is_fixed(i)) return;  // above every circle: no contact possible
+    near_surface(s, i);
   }
 
  private:
+  /// apply_particle below the circle tops, out of line: the test above is the common case.
+  template <int Dim>
+  [[gnu::noinline]] void near_surface(ParticleSystem<Dim>& s, Index i) {
+    bool inside = false;
+    for (int pass = 0; pass < max_passes; ++pass) {
+      const Index k = deepest_circle(s.x(i, 0), s.x(i, 1));
+      inside = k >= 0;
+      if (!inside) break;
+      resolve(s, i, k);
+    }
+    if (inside && is_inside(s.x(i, 0), s.x(i, 1))) lift_onto_surface(s, i);
+  }
+
   template <int Dim>
   void resolve(ParticleSystem<Dim>& s, Index i, Index k) {
     const double dx = s.x(i, 0) - centre_x[static_cast<std::size_t>(k)];

@@ -115,21 +115,30 @@ struct SphereFloor {
   bool is_inside(double x, double y, double z) const { return deepest_sphere(x, y, z) >= 0; }
 
   void apply(ParticleSystem<3>& s, double /*dt*/) {
-    const double top_y = top();
-    for (Index i = 0; i < s.size(); ++i) {
-      if (s.is_fixed(i) || s.x(i, 1) >= top_y) continue;  // above every sphere: no contact possible
-      bool inside = false;
-      for (int pass = 0; pass < max_passes; ++pass) {
-        const Index k = deepest_sphere(s.x(i, 0), s.x(i, 1), s.x(i, 2));
-        inside = k >= 0;
-        if (!inside) break;
-        resolve(s, i, k);
-      }
-      if (inside && is_inside(s.x(i, 0), s.x(i, 1), s.x(i, 2))) lift_onto_floor(s, i);
-    }
+    for (Index i = 0; i < s.size(); ++i) apply_particle(s, i);
+  }
+
+  /// The contact of particle i alone: reads and changes only its x and v (and the counters), so
+  /// a fused step may run it per particle, in index order, right after that particle's drift
+  /// (SpringForce::fused_leapfrog_step) with the same result as apply().
+  void apply_particle(ParticleSystem<3>& s, Index i) {
+    if (s.x(i, 1) >= top() || s.is_fixed(i)) return;  // above every sphere: no contact possible
+    near_floor(s, i);
   }
 
  private:
+  /// apply_particle below the sphere tops, out of line: the test above is the common case.
+  [[gnu::noinline]] void near_floor(ParticleSystem<3>& s, Index i) {
+    bool inside = false;
+    for (int pass = 0; pass < max_passes; ++pass) {
+      const Index k = deepest_sphere(s.x(i, 0), s.x(i, 1), s.x(i, 2));
+      inside = k >= 0;
+      if (!inside) break;
+      resolve(s, i, k);
+    }
+    if (inside && is_inside(s.x(i, 0), s.x(i, 1), s.x(i, 2))) lift_onto_floor(s, i);
+  }
+
   /// Cell index of coordinate u along an axis starting at lo with n cells, clamped to [-2, n + 1]
   /// (so that far-away points, even infinite ones, give an index without overflow).
   long cell_of(double u, double lo, long n) const {

@@ -15,6 +15,7 @@
 #include <cassert>
 #include <cmath>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
 namespace springs {
@@ -271,12 +272,20 @@ struct SpringForce {
   /// have moved already and every particle is kicked before its force is reset. The same
   /// arithmetic, in the same order, as the unfused step (kick, drift, f = 0, springs, gravity):
   /// the same bits (tests/test_fused_step.cpp).
+  /// Colliders: collide(p0, p1) runs on every particle range [p0, p1) right after its drift, in
+  /// index order, before any spring reads those particles: for colliders that touch one particle
+  /// at a time (CircleSurface::apply_particle, SphereFloor::apply_particle) the same as the
+  /// unfused kick, drift, colliders.apply, forces (tests/test_fused_step.cpp).
   /// Threads: phase 1 moves the first and last max_delta + 1 particles of each thread's range
   /// (the ones its neighbours' springs read), phase 2 runs the sweep over each range.
-  /// Returns false, having done nothing, when the springs do not take the diagonal kernel.
-  template <bool WithGravity, int Dim>
-  bool fused_leapfrog_step(ParticleSystem<Dim>& s, double dt, double g) const {
+  /// Returns false, having done nothing, when the springs do not take the diagonal kernel, or
+  /// when a collide hook is given and the force is on more than one thread (the hooks would then
+  /// run out of index order and concurrently on the colliders' counters).
+  template <bool WithGravity, int Dim, class Collide = detail::SpringDiagonals::NoHook>
+  bool fused_leapfrog_step(ParticleSystem<Dim>& s, double dt, double g, Collide&& collide = {}) const {
     assert(springs.particle_count() == s.size() && "springs built for another system");
+    constexpr bool colliding = !std::is_same_v<std::decay_t<Collide>, detail::SpringDiagonals::NoHook>;
+    if (colliding && active_threads() > 1) return false;
     if (!prepare_diagonals<Dim>()) return false;
     const detail::SpringDiagonals& diag = cache.diagonals;
     const Index n = s.size();
@@ -319,6 +328,7 @@ struct SpringForce {
         const Index want = std::min(c1 + reach, move_end);
         if (want > moved) {
           move(moved, want);
+          collide(moved, want);
           moved = want;
         }
       };

@@ -33,8 +33,9 @@ struct LeapFrog {
     s.v.noalias() -= (0.5 * dt) * (s.inverse_mass.asDiagonal() * s.f);
   }
 
-  /// A model of springs (and gravity) without colliders whose springs take the diagonal kernel
-  /// steps in one fused sweep (detail::FusedLeapFrog); the same bits as the passes below.
+  /// A model of springs (and gravity), without colliders or with per-particle ones (CircleSurface,
+  /// SphereFloor), whose springs take the diagonal kernel steps in one fused sweep
+  /// (detail::FusedLeapFrog); the same bits as the passes below.
   template <class M>
   void step(M& model, double dt) {
     if constexpr (detail::FusedLeapFrog<M>::applies) {
