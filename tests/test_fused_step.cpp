@@ -58,13 +58,15 @@ M lattice_model(const std::array<long, Dim>& counts, bool mixed, std::uint64_t s
   return m;
 }
 
-/// `steps` leap-frog steps pass by pass: the unfused order of LeapFrog::step.
+/// `steps` leap-frog steps pass by pass: kick, drift, the colliders' contacts over all particles
+/// (nothing without colliders), forces: the unfused order of LeapFrog::step.
 template <class M>
 void passes(M& m, double dt, int steps) {
   auto& s = m.system;
   for (int n = 0; n < steps; ++n) {
     s.v.noalias() += dt * (s.inverse_mass.asDiagonal() * s.f);
     s.x.noalias() += dt * s.v;
+    m.colliders.apply(s, dt);
     m.compute_forces();
   }
 }
@@ -117,19 +119,6 @@ TEST_CASE("fused leap-frog step equals the pass-by-pass step on 3D lattices", "[
 
 namespace {
 
-/// `steps` leap-frog steps of a sliding object pass by pass: kick, drift, the floor's contacts
-/// over all particles (colliders.apply), forces (the unfused order of LeapFrog::step).
-template <class M>
-void passes_with_floor(M& m, double dt, int steps) {
-  auto& s = m.system;
-  for (int n = 0; n < steps; ++n) {
-    s.v.noalias() += dt * (s.inverse_mass.asDiagonal() * s.f);
-    s.x.noalias() += dt * s.v;
-    m.colliders.apply(s, dt);
-    m.compute_forces();
-  }
-}
-
 /// A sliding object thrown down onto its floor (vy0 < 0, so it is in contact within a few
 /// steps) steps fused and pass by pass: the same x, v, f, contact count and impulse, bit for bit.
 /// On two threads the fused step declines (the contacts would run out of order) and LeapFrog
@@ -143,7 +132,7 @@ void check_fused_slide(const scenes::SlidingObjectDefinition& d) {
   LeapFrog leapfrog;
   leapfrog.start(reference, dt);
   const M start = reference;
-  passes_with_floor(reference, dt, steps);
+  passes(reference, dt, steps);
   const Floor& floor = reference.colliders.template get<Floor>();
   REQUIRE(floor.contacts > 10);  // the floor did act: the test compares contacts, not free flight
   for (int threads : {1, 2}) {
@@ -153,7 +142,7 @@ void check_fused_slide(const scenes::SlidingObjectDefinition& d) {
     force.threads = threads;
     force.springs_per_thread = 0;
     CHECK(detail::FusedLeapFrog<M>::step(fused, dt) == (threads == 1));  // fused on one thread only
-    if (threads > 1) passes_with_floor(fused, dt, 1);
+    if (threads > 1) passes(fused, dt, 1);
     for (int n = 1; n < steps; ++n) leapfrog.step(fused, dt);
     CHECK((fused.system.x.array() == reference.system.x.array()).all());
     CHECK((fused.system.v.array() == reference.system.v.array()).all());

@@ -310,7 +310,7 @@ struct SpringDiagonals {
   /// divide per two springs). Damped: kd != 0 somewhere (else w is not read: (ks L |r| - 0)/|r|^2
   /// is the same number).
   template <int Dim, class Pack, bool Damped>
-  static void spring_forces(const Pack r[Dim], const Pack w[Dim], Pack ks, Pack ksl, Pack kd, Pack F[Dim]) {
+  [[gnu::always_inline]] static void spring_forces(const Pack r[Dim], const Pack w[Dim], Pack ks, Pack ksl, Pack kd, Pack F[Dim]) {
     Pack length2 = r[0] * r[0];
     for (int d = 1; d < Dim; ++d) length2 = length2 + r[d] * r[d];
     Pack numerator = ksl * sqrt(length2);
@@ -326,7 +326,7 @@ struct SpringDiagonals {
   /// The component lanes of p_a - p_b for the two springs (a[0], b[0]) and (a[1], b[1]), given
   /// as offsets of their rows in p.
   template <int Dim, class Pack>
-  static void gathered_differences(const double* p, Index a0, Index a1, Index b0, Index b1, Pack out[Dim]) {
+  [[gnu::always_inline]] static void gathered_differences(const double* p, Index a0, Index a1, Index b0, Index b1, Pack out[Dim]) {
     const Pack d0 = Pack::load(p + a0) - Pack::load(p + b0);  // [x y] of lane 0
     const Pack d1 = Pack::load(p + a1) - Pack::load(p + b1);  // [x y] of lane 1
     out[0] = Pack::low(d0, d1);
@@ -336,7 +336,7 @@ struct SpringDiagonals {
 
   /// f += F_0 + F_1 (both lanes' springs) at the row starting at f[offset].
   template <int Dim, class Pack>
-  static void add_rows(double* f, Index offset, const Pack F[Dim]) {
+  [[gnu::always_inline]] static void add_rows(double* f, Index offset, const Pack F[Dim]) {
     double* out = f + offset;
     (Pack::load(out) + (Pack::low(F[0], F[1]) + Pack::high(F[0], F[1]))).store(out);
     if constexpr (Dim == 3) out[2] = out[2] + (F[2].lane0() + F[2].lane1());
@@ -344,7 +344,7 @@ struct SpringDiagonals {
 
   /// f += F (Add) or f -= F of lane l's spring at the row starting at f[offset].
   template <int Dim, class Pack, bool Add>
-  static void add_row(double* f, Index offset, const Pack F[Dim], int l) {
+  [[gnu::always_inline]] static void add_row(double* f, Index offset, const Pack F[Dim], int l) {
     double* out = f + offset;
     const Pack value = l == 0 ? Pack::low(F[0], F[1]) : Pack::high(F[0], F[1]);
     const Pack now = Pack::load(out);
@@ -355,6 +355,21 @@ struct SpringDiagonals {
     }
   }
 
+  /// F of the two springs of entry p, with the rows a0, a1, b0, b1 (SameK: ks and kd from
+  /// ks_all, kd_all). Always inlined, like the helpers above: the kernel must not depend on what
+  /// else a translation unit holds (in a larger one GCC once left these calls out of line, and the
+  /// 8 x 4 step took 1.35x as long).
+  template <int Dim, class Pack, bool Damped, bool SameK>
+  [[gnu::always_inline]] static void pair_forces(const double* x, const double* v, Pack ks_all, Pack kd_all,
+                                                 const SlotPair& p, Index a0, Index a1, Index b0, Index b1,
+                                                 Pack F[Dim]) {
+    Pack r[Dim], w[Dim];
+    gathered_differences<Dim, Pack>(x, a0, a1, b0, b1, r);
+    if constexpr (Damped) gathered_differences<Dim, Pack>(v, a0, a1, b0, b1, w);
+    const Pack ks = SameK ? ks_all : Pack::load(p.ks), kd = SameK ? kd_all : Pack::load(p.kd);
+    spring_forces<Dim, Pack, Damped>(r, w, ks, Pack::load(p.ksl), kd, F);
+  }
+
   /// The small-system path: every spring of `pairs`; per entry the rows a0 (with a1), b0, b1.
   /// SameK: ks and kd from pairs_ks, pairs_kd (the same numbers as the entries hold).
   template <int Dim, class Pack, bool Damped, bool SameK>
@@ -362,18 +377,11 @@ struct SpringDiagonals {
     const SlotPair* const list = pairs.data();
     const std::size_t shared = shared_pairs, full = pairs.size() - (pairs_single ? 1 : 0);
     const Pack ks_all = Pack::broadcast(pairs_ks), kd_all = Pack::broadcast(pairs_kd);
-    auto forces = [x, v, ks_all, kd_all](const SlotPair& p, Index a0, Index a1, Index b0, Index b1, Pack F[Dim]) {
-      Pack r[Dim], w[Dim];
-      gathered_differences<Dim, Pack>(x, a0, a1, b0, b1, r);
-      if constexpr (Damped) gathered_differences<Dim, Pack>(v, a0, a1, b0, b1, w);
-      const Pack ks = SameK ? ks_all : Pack::load(p.ks), kd = SameK ? kd_all : Pack::load(p.kd);
-      spring_forces<Dim, Pack, Damped>(r, w, ks, Pack::load(p.ksl), kd, F);
-    };
     for (std::size_t k = 0; k < shared; ++k) {
       const SlotPair& p = list[k];
       const Index a = p.a[0], b0 = p.b[0], b1 = p.b[1];  // before any store
       Pack F[Dim];
-      forces(p, a, a, b0, b1, F);
+      pair_forces<Dim, Pack, Damped, SameK>(x, v, ks_all, kd_all, p, a, a, b0, b1, F);
       add_rows<Dim, Pack>(f, a, F);
       add_row<Dim, Pack, false>(f, b0, F, 0);
       add_row<Dim, Pack, false>(f, b1, F, 1);
@@ -382,7 +390,7 @@ struct SpringDiagonals {
       const SlotPair& p = list[k];
       const Index a0 = p.a[0], a1 = p.a[1], b0 = p.b[0], b1 = p.b[1];
       Pack F[Dim];
-      forces(p, a0, a1, b0, b1, F);
+      pair_forces<Dim, Pack, Damped, SameK>(x, v, ks_all, kd_all, p, a0, a1, b0, b1, F);
       add_row<Dim, Pack, true>(f, a0, F, 0);
       add_row<Dim, Pack, true>(f, a1, F, 1);
       add_row<Dim, Pack, false>(f, b0, F, 0);
@@ -392,7 +400,7 @@ struct SpringDiagonals {
       const SlotPair& p = list[full];
       const Index a = p.a[0], b = p.b[0];
       Pack F[Dim];
-      forces(p, a, a, b, b, F);
+      pair_forces<Dim, Pack, Damped, SameK>(x, v, ks_all, kd_all, p, a, a, b, b, F);
       add_row<Dim, Pack, true>(f, a, F, 0);
       add_row<Dim, Pack, false>(f, b, F, 0);
     }
@@ -401,7 +409,7 @@ struct SpringDiagonals {
   /// The component lanes of r = p - q for the particles at p, p + Dim (pair) or at p alone
   /// (Single: both lanes the same particle): out[d] = [r_d of slot a, r_d of slot a + 1].
   template <int Dim, class Pack, bool Single>
-  static void differences(const double* p, const double* q, Pack out[Dim]) {
+  [[gnu::always_inline]] static void differences(const double* p, const double* q, Pack out[Dim]) {
     if constexpr (Dim == 2) {
       const Pack d0 = Pack::load(p) - Pack::load(q);
       const Pack d1 = Single ? d0 : Pack::load(p + 2) - Pack::load(q + 2);
@@ -425,7 +433,7 @@ struct SpringDiagonals {
   /// f_a += F (Add) or f_a -= F at the rows of slots a, a + 1 (a alone when Single), from the
   /// component lanes F[d]; the same additions as writing lane by lane.
   template <int Dim, class Pack, bool Single, bool Add>
-  static void scatter(double* out, const Pack F[Dim]) {
+  [[gnu::always_inline]] static void scatter(double* out, const Pack F[Dim]) {
     auto apply = [](double* p, Pack value) {
       const Pack now = Pack::load(p);
       (Add ? now + value : now - value).store(p);

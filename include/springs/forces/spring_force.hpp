@@ -281,8 +281,10 @@ struct SpringForce {
   /// Returns false, having done nothing, when the springs do not take the diagonal kernel, or
   /// when a collide hook is given and the force is on more than one thread (the hooks would then
   /// run out of index order and concurrently on the colliders' counters).
+  /// Flattened (everything it calls inlined into it), so that its code does not depend on what
+  /// else the translation unit holds (measured: the 8 x 4 step otherwise varied by several %).
   template <bool WithGravity, int Dim, class Collide = detail::SpringDiagonals::NoHook>
-  bool fused_leapfrog_step(ParticleSystem<Dim>& s, double dt, double g, Collide&& collide = {}) const {
+  [[gnu::flatten]] bool fused_leapfrog_step(ParticleSystem<Dim>& s, double dt, double g, Collide&& collide = {}) const {
     assert(springs.particle_count() == s.size() && "springs built for another system");
     constexpr bool colliding = !std::is_same_v<std::decay_t<Collide>, detail::SpringDiagonals::NoHook>;
     if (colliding && active_threads() > 1) return false;
