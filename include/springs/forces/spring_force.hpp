@@ -18,6 +18,15 @@
 #include <type_traits>
 #include <vector>
 
+/// [[gnu::flatten]] where it pays: an optimised build without AddressSanitizer. It is a speed
+/// hint only; flattening ASan-instrumented code into one function cost minutes of compile time
+/// per translation unit (tests/test_fused_step.cpp: 210 s at -O1 under ASan), for no use there.
+#if defined(__OPTIMIZE__) && !defined(__SANITIZE_ADDRESS__)
+#define SPRINGS_FLATTEN [[gnu::flatten]]
+#else
+#define SPRINGS_FLATTEN
+#endif
+
 namespace springs {
 
 namespace detail {
@@ -281,10 +290,11 @@ struct SpringForce {
   /// Returns false, having done nothing, when the springs do not take the diagonal kernel, or
   /// when a collide hook is given and the force is on more than one thread (the hooks would then
   /// run out of index order and concurrently on the colliders' counters).
-  /// Flattened (everything it calls inlined into it), so that its code does not depend on what
-  /// else the translation unit holds (measured: the 8 x 4 step otherwise varied by several %).
+  /// Flattened (everything it calls inlined into it) in optimised builds, so that its code does
+  /// not depend on what else the translation unit holds (measured: the 8 x 4 step otherwise
+  /// varied by several %); see SPRINGS_FLATTEN.
   template <bool WithGravity, int Dim, class Collide = detail::SpringDiagonals::NoHook>
-  [[gnu::flatten]] bool fused_leapfrog_step(ParticleSystem<Dim>& s, double dt, double g, Collide&& collide = {}) const {
+  SPRINGS_FLATTEN bool fused_leapfrog_step(ParticleSystem<Dim>& s, double dt, double g, Collide&& collide = {}) const {
     assert(springs.particle_count() == s.size() && "springs built for another system");
     constexpr bool colliding = !std::is_same_v<std::decay_t<Collide>, detail::SpringDiagonals::NoHook>;
     if (colliding && active_threads() > 1) return false;
