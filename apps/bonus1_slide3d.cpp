@@ -11,7 +11,6 @@
 #include <springs/colliders/circle_surface.hpp>
 #include <springs/colliders/sphere_floor.hpp>
 #include <springs/experiments/slide.hpp>
-#include <springs/io/csv_writer.hpp>
 #include <springs/scenes/sliding_object.hpp>
 
 #include <algorithm>
@@ -21,8 +20,6 @@
 #include <vector>
 
 using namespace springs;
-using springs::io::CsvWriter;
-using springs::app::Json;
 
 namespace {
 
@@ -42,40 +39,20 @@ int run_on(const app::Parameters& p, scenes::SlidingObjectDefinition& d, experim
   if (o.sweep) speeds = app::parse_number_list(o.sweep_speeds, "sweep-v0", {0.0, 1000.0, true, false}, 1);
   const TimeStepPlan plan = app::plan_slide<3, Floor>(d, s, text);
 
-  const auto out = app::make_output_dir(o.out_dir);
-  Json summary = app::summary_head("bonus1_slide3d", p);
-  summary["floor"] = floor_name;
-  if (o.sweep) return app::slide_sweep_main<3, Floor>(d, s, plan, speeds, o.surfaces, o.threads, out, summary);
-
-  CsvWriter csv((out / "slide3d.csv").string(), experiments::slide_csv_header<3>());
-  std::unique_ptr<app::FrameRecorder3D> recorder;
+  app::Run run("bonus1_slide3d", p, o.out_dir);
+  if (o.sweep) return app::slide_sweep<3, Floor>(run, d, s, plan, speeds, o.surfaces, o.threads);
   const double size = d.spacing * static_cast<double>(std::max({d.cols, d.rows, d.layers}));
-  if (o.frames.enabled) recorder = std::make_unique<app::FrameRecorder3D>(o.frames, out / "frames", size);
+  auto* recorder = run.frames(
+      o.frames.enabled ? std::make_unique<app::FrameRecorder3D>(o.frames, run.folder() / "frames", size) : nullptr);
   const double radius = 0.15 * d.spacing;
-  experiments::SlideOutcome<3> r;
-  try {
-    r = experiments::run_slide<3, Floor>(d, s, plan, &csv, [&](double t, const scenes::SlidingModel<3, Floor>& m) {
-      if (recorder) recorder->capture(t, m, radius);
-    });
-  } catch (const SimulationError& e) {
-    csv.close();
-    if (recorder) recorder->finish(0.0);
-    app::record_failure(summary, e);
-    app::save_summary(out, summary);
-    throw;
-  }
-  app::record_status(summary, r.run);
-  summary["results"] = app::slide_json(r, d);
-  summary["results"]["csv"] = "slide3d.csv";
-  if (recorder) summary["results"]["frames"] = recorder->finish(r.wall_seconds);
   std::cout << "object " << d.cols << " x " << d.rows << " x " << d.layers << " (" << d.cols * d.rows * d.layers
             << " particles) on " << floor_name << ", direction " << d.direction << " deg\n";
-  std::cout << app::slide_report(r, d);
-  csv.close();
-  app::save_summary(out, summary);
-  std::cout << "wrote " << csv.path() << " and " << (out / "summary.json").string() << " (" << r.wall_seconds
-            << " s)\n";
-  return r.run.status == RunStatus::interrupted ? app::exit_interrupted : app::exit_ok;
+  const auto r = app::slide_into<3, Floor>(run, "slide3d.csv", d, s, plan, [&](double t, const scenes::SlidingModel<3, Floor>& m) {
+    if (recorder) recorder->capture(t, m, radius);
+  });
+  run.results(r);
+  run.set_status(r.run);
+  return run.finish(r.wall_seconds);
 }
 
 }  // namespace

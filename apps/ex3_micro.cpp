@@ -5,18 +5,13 @@
 #include "common/app.hpp"
 #include "common/sliding.hpp"
 
-#include <springs/experiments/slide.hpp>
-#include <springs/io/csv_writer.hpp>
 #include <springs/scenes/sliding_object.hpp>
 
-#include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
 using namespace springs;
-using springs::io::CsvWriter;
-using springs::app::Json;
 
 int main(int argc, char** argv) {
   return app::run_main("ex3_micro", [&]() -> int {
@@ -52,32 +47,15 @@ int main(int argc, char** argv) {
     // --dt auto, substeps, refusal of an unstable dt; the object and its floor are checked: before any output.
     const TimeStepPlan plan = app::plan_slide<2, CircleSurface>(d, s, text);
 
-    const auto out = app::make_output_dir(out_dir);
-    Json summary = app::summary_head("ex3_micro", p);
-    if (sweep) return app::slide_sweep_main<2, CircleSurface>(d, s, plan, speeds, surfaces, threads, out, summary);
-
-    CsvWriter csv((out / "ex3.csv").string(), experiments::slide_csv_header<2>());
-    std::unique_ptr<app::FrameRecorder> recorder;
-    if (frames.enabled) recorder = std::make_unique<app::FrameRecorder>(frames, out / "frames", app::slide_camera(d));
-    experiments::SlideOutcome<2> o;
-    try {
-      o = experiments::run_slide<2, CircleSurface>(d, s, plan, &csv, app::SlideFrames2D{recorder.get(), 0.1 * d.spacing});
-    } catch (const SimulationError& e) {
-      csv.close();
-      if (recorder) recorder->finish(0.0);
-      app::record_failure(summary, e);
-      app::save_summary(out, summary);
-      throw;
-    }
-    csv.close();
-    app::record_status(summary, o.run);
-    summary["results"] = app::slide_json(o, d);
-    summary["results"]["csv"] = "ex3.csv";
-    if (recorder) summary["results"]["frames"] = recorder->finish(o.wall_seconds);
-    std::cout << app::slide_report(o, d);
-    app::save_summary(out, summary);
-    std::cout << "wrote " << csv.path() << " and " << (out / "summary.json").string() << " (" << o.wall_seconds
-              << " s)\n";
-    return o.run.status == RunStatus::interrupted ? app::exit_interrupted : app::exit_ok;
+    app::Run run("ex3_micro", p, out_dir);
+    if (sweep) return app::slide_sweep<2, CircleSurface>(run, d, s, plan, speeds, surfaces, threads);
+    auto* recorder = run.frames(frames.enabled ? std::make_unique<app::FrameRecorder>(frames, run.folder() / "frames",
+                                                                                         app::slide_camera(d))
+                                               : nullptr);
+    const auto o = app::slide_into<2, CircleSurface>(run, "ex3.csv", d, s, plan,
+                                                     app::SlideFrames2D{recorder, 0.1 * d.spacing});
+    run.results(o);
+    run.set_status(o.run);
+    return run.finish(o.wall_seconds);
   });
 }

@@ -9,7 +9,6 @@
 #include "common/sliding.hpp"
 
 #include <springs/experiments/slide.hpp>
-#include <springs/io/csv_writer.hpp>
 #include <springs/scenes/sliding_object.hpp>
 
 #include <iostream>
@@ -18,8 +17,6 @@
 #include <vector>
 
 using namespace springs;
-using springs::io::CsvWriter;
-using springs::app::Json;
 
 namespace {
 
@@ -41,29 +38,6 @@ std::vector<PartDefault> part_defaults(const std::string& part, scenes::SlidingO
   return {{"kd", &d.kd, 5.0},         {"dt", &s.dt.value, 0.01},    {"v0", &d.v0, 4.0},
           {"drop-height", &d.drop_height, 3.0}, {"spin", &d.spin, 2.0}, {"vy0", &d.vy0, 0.0},
           {"circles", nullptr, 60.0, &d.surface.count}};
-}
-
-Json settings_json(const scenes::SlidingObjectDefinition& d, const experiments::SlideSettings& s) {
-  Json j = Json::object();
-  j["rows"] = d.rows;
-  j["cols"] = d.cols;
-  j["mass"] = d.mass;
-  j["L"] = d.spacing;
-  j["ks"] = d.ks;
-  j["kd"] = d.kd;
-  j["g"] = d.g;
-  j["circles"] = d.surface.count;
-  j["R"] = d.surface.radius;
-  j["seed"] = std::to_string(d.surface.seed);
-  j["v0"] = d.v0;
-  j["vy0"] = d.vy0;
-  j["spin"] = d.spin;
-  j["drop_height"] = d.drop_height;
-  j["direction"] = d.direction;
-  j["layout"] = floor_layout_name(d.surface.layout);
-  j["dt"] = s.step.dt;
-  j["t_end"] = s.t_end;
-  return j;
 }
 
 }  // namespace
@@ -115,42 +89,23 @@ int main(int argc, char** argv) {
       settings.push_back(s);
     }
 
-    const auto out = app::make_output_dir(out_dir);
-    Json summary = app::summary_head("ex4_macro", p);
-    Json& results = summary["results"];
-    bool interrupted = false;
-    for (std::size_t k = 0; k < parts.size() && !interrupted; ++k) {
-      const std::string csv_name = parts[k] + ".csv";
-      CsvWriter csv((out / csv_name).string(), experiments::slide_csv_header<2>());
+    app::Run run("ex4_macro", p, out_dir);
+    for (std::size_t k = 0; k < parts.size(); ++k) {
       std::cout << "(" << parts[k] << ")\n";
-      std::unique_ptr<app::FrameRecorder> recorder;
-      if (frames.enabled) {
-        recorder = std::make_unique<app::FrameRecorder>(frames, out / ("frames_" + parts[k]), app::slide_camera(defs[k]));
+      auto* recorder =
+          run.frames(frames.enabled ? std::make_unique<app::FrameRecorder>(frames, run.folder() / ("frames_" + parts[k]),
+                                                                            app::slide_camera(defs[k]))
+                                    : nullptr,
+                     parts[k]);
+      const auto o = app::slide_into<2, CircleSurface>(run, parts[k] + ".csv", defs[k], settings[k], plans[k],
+                                                       app::SlideFrames2D{recorder, 0.1 * defs[k].spacing}, parts[k]);
+      run.finish_frames(o.wall_seconds);
+      run.part(parts[k], experiments::SlidePart<2>{o, defs[k], settings[k]});
+      if (o.run.status == RunStatus::interrupted) {
+        run.set_status(RunStatus::interrupted);
+        break;
       }
-      experiments::SlideOutcome<2> o;
-      try {
-        o = experiments::run_slide<2, CircleSurface>(defs[k], settings[k], plans[k], &csv,
-                                                     app::SlideFrames2D{recorder.get(), 0.1 * defs[k].spacing});
-      } catch (const SimulationError& e) {
-        csv.close();
-        if (recorder) recorder->finish(0.0);
-        app::record_failure(summary, e);
-        summary["failed_part"] = parts[k];
-        app::save_summary(out, summary);
-        throw;
-      }
-      csv.close();
-      Json j = app::slide_json(o, defs[k]);
-      j["settings"] = settings_json(defs[k], settings[k]);
-      j["csv"] = csv_name;
-      if (recorder) j["frames"] = recorder->finish(o.wall_seconds);
-      results[parts[k]] = j;
-      std::cout << app::slide_report(o, defs[k]) << "wrote " << csv.path() << " (" << o.wall_seconds << " s)\n";
-      interrupted = o.run.status == RunStatus::interrupted;
     }
-    summary["status"] = interrupted ? "interrupted" : "completed";
-    app::save_summary(out, summary);
-    std::cout << "wrote " << (out / "summary.json").string() << "\n";
-    return interrupted ? app::exit_interrupted : app::exit_ok;
+    return run.finish();
   });
 }

@@ -5,9 +5,12 @@ Usage: tools/plot.py OUT_DIR [--to FIG_DIR] [--format png|pdf]
 
 OUT_DIR is a folder written by ex1_random, ex2_spring, ex3_micro, ex4_macro, bonus1_slide3d,
 bonus2_marble or bonus3_gas; the app is taken from summary.json's "app" key and the parts drawn
-are the ones its "results" hold. Columns are
-found by the names in the CSV headers ("t [time],E_k [energy],..."), never by position, and every
-axis carries the unit given there. Figures go to FIG_DIR (default OUT_DIR/plots).
+are the ones its "results" hold. The columns of every CSV file, with their units and meanings,
+come from the run's schema.json (the CSV header must agree with it); columns are found by name,
+never by position, the energy plots take every column whose unit is an energy, and every axis
+carries the unit (and, for a quantity without a symbol here, the meaning) the schema gives.
+A folder without schema.json (an older run) is read from its CSV headers alone. Figures go to
+FIG_DIR (default OUT_DIR/plots).
 
 Exit codes: 0 figures written; 1 the folder is not an app's output (no summary.json, unknown
 app, a CSV missing or without a needed column); 2 bad arguments.
@@ -41,21 +44,29 @@ HEADER_CELL = re.compile(r"^\s*(.*?)\s*\[(.*)\]\s*$")
 
 
 class Table:
-    """One CSV file: its columns by name, each with the unit from the header."""
+    """One CSV file: its columns by name, each with its unit and meaning from the run's schema
+    (or, without a schema, the unit from the header)."""
 
-    def __init__(self, path):
+    def __init__(self, path, schema_columns=None):
         self.path = path
         self.name = os.path.basename(path)
         with open(path, "r", encoding="utf-8") as f:
             header = f.readline().strip()
         if not header:
             raise PlotError("%s is empty" % path)
-        self.names, self.units = [], {}
+        self.names, self.units, self.descriptions = [], {}, {}
         for cell in header.split(","):
             m = HEADER_CELL.match(cell)
             name, unit = (m.group(1), m.group(2)) if m else (cell.strip(), "")
             self.names.append(name)
             self.units[name] = unit
+        if schema_columns is not None:
+            described = [c["name"] for c in schema_columns]
+            if described != self.names:
+                raise PlotError("%s: the header's columns %s are not the schema's %s" % (path, self.names, described))
+            for c in schema_columns:
+                self.units[c["name"]] = c.get("unit", "")
+                self.descriptions[c["name"]] = c.get("description", "")
         data = np.genfromtxt(path, delimiter=",", skip_header=1, dtype=float)
         data = np.atleast_2d(data) if data.size else np.empty((0, len(self.names)))
         if data.shape[1] != len(self.names):
@@ -76,6 +87,10 @@ class Table:
     def unit(self, name):
         self[name]
         return self.units[name]
+
+    def with_unit(self, units):
+        """The columns whose unit is one of `units`, in the file's order."""
+        return [n for n in self.names if self.units[n] in units]
 
 
 # ---- labels and style -----------------------------------------------------------------------------
@@ -105,15 +120,20 @@ def nice_unit(unit):
     return re.sub(r"\^(-?\d+)", r"$^{\1}$", unit)
 
 
-def symbol(name):
+def symbol(name, table=None):
+    """A column's symbol; a column without one is named by its meaning from the schema."""
     m = re.match(r"^([xy])(\d+)$", name)
     if m:
         return "$%s_%s$" % m.groups()
-    return SYMBOLS.get(name, name.replace("_", " "))
+    if name in SYMBOLS:
+        return SYMBOLS[name]
+    if table is not None and table.descriptions.get(name):
+        return table.descriptions[name]
+    return name.replace("_", " ")
 
 
 def axis_label(table, name, text=None):
-    return "%s [%s]" % (text or symbol(name), nice_unit(table.unit(name)))
+    return "%s [%s]" % (text or symbol(name, table), nice_unit(table.unit(name)))
 
 
 def style():
@@ -167,16 +187,18 @@ class Figures:
 # ---- figure kinds ---------------------------------------------------------------------------------
 
 def plot_energies(figs, table, stem, title):
-    """E_k, E_p, E_spring and E_tot (and E_internal where the CSV has it) against time."""
+    """Every energy column of the file (E_k, E_p, E_spring, E_tot; E_internal, a part of E_k,
+    dashed) against time."""
     t = table["t"]
     fig, ax = plt.subplots()
-    names = [n for n in ("E_k", "E_p", "E_spring", "E_tot") if table.has(n)]
+    energies = table.with_unit(("energy", "J"))
+    names = [n for n in energies if n != "E_internal"]
     if not names:
-        raise PlotError("%s has none of the columns E_k, E_p, E_spring, E_tot" % table.path)
+        raise PlotError("%s has no energy column" % table.path)
     scale = max(float(np.max(np.abs(table[n]))) for n in names)
-    for n in names + (["E_internal"] if table.has("E_internal") else []):
-        ax.plot(t, table[n], color=COLOURS[n], ls="--" if n == "E_internal" else "-",
-                label="%s  (t = 0: %s)" % (symbol(n), reading(table[n][0], scale)))
+    for n in energies:
+        ax.plot(t, table[n], color=COLOURS.get(n), ls="--" if n == "E_internal" else "-",
+                label="%s  (t = 0: %s)" % (symbol(n, table), reading(table[n][0], scale)))
     ax.set_xlabel(axis_label(table, "t"))
     ax.set_ylabel(axis_label(table, names[0], "energy"))
     start_at_zero(ax, t)
@@ -282,15 +304,24 @@ def plot_positions_vs_time(figs, table, stem, title):
 # ---- apps -----------------------------------------------------------------------------------------
 
 def need(out_dir, names):
-    """The tables named, read only after checking that every one of them exists."""
+    """The tables named, read only after checking that every one of them exists, each with its
+    columns from the run's schema.json when there is one."""
     missing = [n for n in names if not os.path.isfile(os.path.join(out_dir, n))]
     if missing:
         raise PlotError("%s: missing %s" % (out_dir, ", ".join(missing)))
-    return {n: Table(os.path.join(out_dir, n)) for n in names}
+    schema_path = os.path.join(out_dir, "schema.json")
+    columns = {}
+    if os.path.isfile(schema_path):
+        with open(schema_path, "r", encoding="utf-8") as f:
+            columns = {entry["file"]: entry["columns"] for entry in json.load(f).get("files", [])}
+        undescribed = [n for n in names if n not in columns]
+        if undescribed:
+            raise PlotError("%s: schema.json does not describe %s" % (out_dir, ", ".join(undescribed)))
+    return {n: Table(os.path.join(out_dir, n), columns.get(n)) for n in names}
 
 
 def draw_ex1(figs, summary):
-    csv = summary.get("results", {}).get("csv", "ex1_positions.csv")
+    csv = "ex1_positions.csv"
     table = need(figs.out_dir, [csv])[csv]
     p = summary.get("parameters", {})
     plot_paths(figs, table, "ex1_paths",
@@ -314,14 +345,10 @@ def draw_ex2(figs, summary):
     parts = [k for k in "abcd" if k in results]
     if not parts:
         raise PlotError("%s/summary.json has no results for parts a-d" % figs.out_dir)
-    names = {"a": [results.get("a", {}).get("csv", "a_motion.csv")],
-             "b": [results.get("b", {}).get("csv", "b_energy.csv")],
-             "c": [results.get("c", {}).get("csv", "c_damped.csv"),
-                   results.get("c", {}).get("decay_csv", "c_decay.csv")],
-             "d": [results.get("d", {}).get("csv", "d_rotation.csv")]}
+    names = {"a": ["a_motion.csv"], "b": ["b_energy.csv"], "c": ["c_damped.csv", "c_decay.csv"], "d": ["d_rotation.csv"]}
     if "b" in results:
-        for integrator, r in sorted(results["b"].get("largest_dt_under_tolerance", {}).items()):
-            names["b"].append(r.get("csv", "b_dt_sweep_%s.csv" % integrator))
+        for integrator in sorted(results["b"].get("largest_dt_under_tolerance", {})):
+            names["b"].append("b_dt_sweep_%s.csv" % integrator)
     tables = need(figs.out_dir, [n for k in parts for n in names[k]])
     dt = fmt(p.get("dt", float("nan")))
 
@@ -336,7 +363,7 @@ def draw_ex2(figs, summary):
         markers = {"leapfrog": "o", "euler": "s"}
         any_sweep = None
         for integrator, r in sorted(b.get("largest_dt_under_tolerance", {}).items()):
-            table = tables[r.get("csv", "b_dt_sweep_%s.csv" % integrator)]
+            table = tables["b_dt_sweep_%s.csv" % integrator]
             any_sweep = table
             x, y = table["dt"], table["energy_variation_per_oscillation"]
             ok = np.isfinite(y) & (y > 0)
@@ -382,8 +409,8 @@ def draw_ex2(figs, summary):
                        label="%s %% of the initial amplitude" % fmt(100 * frac))
             by_dt = [e for e in c.get("by_dt", []) if abs(e.get("dt", -1) - p.get("dt", -2)) < 1e-12]
             if by_dt:
-                ax.axvline(by_dt[0]["decay_time"], color="tab:red", lw=1,
-                           label="decay time %s (analytic %s)" % (fmt(by_dt[0]["decay_time"]),
+                ax.axvline(by_dt[0]["decay_time_numeric"], color="tab:red", lw=1,
+                           label="decay time %s (analytic %s)" % (fmt(by_dt[0]["decay_time_numeric"]),
                                                                  fmt(c.get("decay_time_analytic", float("nan")))))
             ax.set_xlabel(axis_label(damped, "t"))
             ax.set_ylabel("spring extension $r$ [%s]" % nice_unit(damped.unit("spring_length")))
@@ -477,16 +504,15 @@ def draw_slide(figs, table, result, settings, stem, title):
 def draw_ex3(figs, summary):
     results = summary.get("results", {})
     if results.get("mode") == "sweep" or "by_v0" in results:
-        csv = results.get("csv", "sweep.csv")
-        table = need(figs.out_dir, [csv])[csv]
+        table = need(figs.out_dir, ["sweep.csv"])["sweep.csv"]
         fig, ax = plt.subplots()
         ax.plot(table["v0"], table["mu"], "o", color="tab:blue", alpha=0.4, ms=4, label="one surface (seed)")
-        by = [e for e in results.get("by_v0", []) if "mu_mean" in e]  # a partial sweep may miss speeds
+        by = [e for e in results.get("by_v0", []) if e.get("mu_mean") is not None]  # a partial sweep may miss speeds
         if by:
             ax.errorbar([e["v0"] for e in by], [e["mu_mean"] for e in by], yerr=[e["mu_mean_error"] for e in by],
                         fmt="s", color="black", capsize=4, label="mean $\\pm$ its standard error")
         vd = results.get("velocity_dependence", {})
-        if "slope_dmu_dv0" in vd:
+        if vd.get("slope_dmu_dv0") is not None:
             ax.plot([], [], " ", label="d$\\mu$/d$v_0$ = %s, 95 %% CI [%s, %s]" % (
                 fmt(vd["slope_dmu_dv0"], 2), fmt(vd["ci95"][0], 2), fmt(vd["ci95"][1], 2)))
         ax.set_xlabel(axis_label(table, "v0", "initial velocity $v_0$"))
@@ -496,8 +522,7 @@ def draw_ex3(figs, summary):
         ax.legend(loc="best", fontsize=8)
         figs.save(fig, "ex3_mu_vs_v0")
         return
-    csv = results.get("csv", "ex3.csv")
-    table = need(figs.out_dir, [csv])[csv]
+    table = need(figs.out_dir, ["ex3.csv"])["ex3.csv"]
     settings = slide_settings(summary, results)
     draw_slide(figs, table, results, settings, "ex3", "Exercise 3 (microscopic object)")
 
@@ -507,7 +532,7 @@ def draw_ex4(figs, summary):
     parts = [k for k in "abc" if k in results]
     if not parts:
         raise PlotError("%s/summary.json has no results for parts a-c" % figs.out_dir)
-    names = {k: results[k].get("csv", "%s.csv" % k) for k in parts}
+    names = {k: "%s.csv" % k for k in parts}
     tables = need(figs.out_dir, list(names.values()))
     what = {"a": "damped", "b": "stiff", "c": "dropped and spinning"}
     for k in parts:
@@ -595,7 +620,7 @@ def draw_bonus3(figs, summary):
         raise PlotError("%s/summary.json has no results for parts a or b" % figs.out_dir)
     if "a" in results:
         a = results["a"]
-        table = need(figs.out_dir, [a.get("csv", "a_energy_pressure.csv")])[a.get("csv", "a_energy_pressure.csv")]
+        table = need(figs.out_dir, ["a_energy_pressure.csv"])["a_energy_pressure.csv"]
         fig, ax = plt.subplots()
         e0 = a.get("kinetic_energy_initial_J", table["E_k"][0])
         ax.plot(table["t"], table["E_k"], color=COLOURS["E_k"], marker=".",
@@ -611,10 +636,11 @@ def draw_bonus3(figs, summary):
         figs.save(fig, "bonus3_a_kinetic_energy")
 
         fig, ax = plt.subplots()
-        measured = [("wall impulse, Eq. 36", a["pressure_wall_Pa"]), ("collision virial", a["pressure_virial_Pa"])]
-        for k, (name, m) in enumerate(measured):
-            ax.errorbar([k], [m["mean"]], yerr=[m["standard_error"]], fmt="o", capsize=6, color="black")
-            ax.annotate("%s\n%s +- %s Pa" % (name, fmt(m["mean"], 6), fmt(m["standard_error"], 2)), (k, m["mean"]),
+        measured = [("wall impulse, Eq. 36", "pressure_wall_Pa"), ("collision virial", "pressure_virial_Pa")]
+        for k, (name, key) in enumerate(measured):
+            mean, error = a[key], a[key + "_error"]
+            ax.errorbar([k], [mean], yerr=[error], fmt="o", capsize=6, color="black")
+            ax.annotate("%s\n%s +- %s Pa" % (name, fmt(mean, 6), fmt(error, 2)), (k, mean),
                         textcoords="offset points", xytext=(12, -4), fontsize=8)
         theory = [("N k T / V (ideal, centre volume)", "pressure_ideal_Pa", "tab:blue"),
                   ("N k T / L^3 (wall-to-wall volume)", "pressure_ideal_wall_to_wall_volume_Pa", "tab:gray"),
@@ -632,7 +658,7 @@ def draw_bonus3(figs, summary):
         figs.save(fig, "bonus3_a_pressure")
     if "b" in results:
         b = results["b"]
-        table = need(figs.out_dir, [b.get("csv", "b_temperature.csv")])[b.get("csv", "b_temperature.csv")]
+        table = need(figs.out_dir, ["b_temperature.csv"])["b_temperature.csv"]
         fig, ax = plt.subplots()
         ax.plot(table["L"], table["T"], color="black", label="measured $T = 2 E_k / (3 N k)$, u = %s m/s"
                 % fmt(b["wall_speed_m_per_s"]))
@@ -646,8 +672,8 @@ def draw_bonus3(figs, summary):
         ax.set_title("Bonus 3 b): compression from 64 V, T rises by %s" % fmt(b["ratio"]))
         ax.legend(loc="best")
         figs.save(fig, "bonus3_b_temperature")
-        if "b_sweep" in results:
-            sweep = need(figs.out_dir, [results.get("b_sweep_csv", "b_sweep.csv")])[results.get("b_sweep_csv", "b_sweep.csv")]
+        if results.get("b_sweep"):
+            sweep = need(figs.out_dir, ["b_sweep.csv"])["b_sweep.csv"]
             fig, ax = plt.subplots()
             ax.semilogx(sweep["u/v_thermal"], sweep["T_final/T_0"], "o-", color="black", label="measured")
             ax.axhline(sweep["adiabat_hard_spheres"][0], color="tab:red", linestyle=":", label="hard-sphere adiabat")
@@ -662,13 +688,12 @@ def draw_bonus3(figs, summary):
 def draw_bonus1(figs, summary):
     """bonus1_slide3d: a single 3D slide like ex3/ex4, or the sweep's mu per floor."""
     results = summary.get("results", {})
-    floor = summary.get("floor", "spheres")
+    floor = summary.get("parameters", {}).get("floor", "spheres")
     if results.get("mode") == "sweep":
-        csv = results.get("csv", "sweep.csv")
-        table = need(figs.out_dir, [csv])[csv]
+        table = need(figs.out_dir, ["sweep.csv"])["sweep.csv"]
         fig, ax = plt.subplots()
         ax.plot(table["v0"], table["mu"], "o", color="tab:blue", alpha=0.4, ms=4, label="one floor (seed)")
-        by = [e for e in results.get("by_v0", []) if "mu_mean" in e]  # a partial sweep may miss speeds
+        by = [e for e in results.get("by_v0", []) if e.get("mu_mean") is not None]  # a partial sweep may miss speeds
         ax.errorbar([e["v0"] for e in by], [e["mu_mean"] for e in by], yerr=[e["mu_mean_error"] for e in by],
                     fmt="s", color="black", capsize=4, label="mean $\\pm$ its standard error")
         ax.set_xlabel(axis_label(table, "v0", "initial velocity $v_0$"))
@@ -678,8 +703,7 @@ def draw_bonus1(figs, summary):
         ax.legend(loc="best", fontsize=8)
         figs.save(fig, "bonus1_mu_sweep")
         return
-    csv = results.get("csv", "slide3d.csv")
-    table = need(figs.out_dir, [csv])[csv]
+    table = need(figs.out_dir, ["slide3d.csv"])["slide3d.csv"]
     draw_slide(figs, table, results, slide_settings(summary, results), "bonus1",
                "Bonus exercise 1 (3D object on %s)" % floor)
 

@@ -29,8 +29,8 @@ namespace springs::app {
 /// exit_interrupted for any of them; run_main turns it into 128 + the signal that arrived.
 enum ExitCode : int { exit_ok = 0, exit_failure = 1, exit_usage = 2, exit_blow_up = 3, exit_interrupted = 130 };
 
-/// Thrown by an app when a signal ended a run, to skip the work after it; run_main reports it.
-struct Interrupted {};
+/// Thrown when a signal ended a run, to skip the work after it; run_main reports it.
+using springs::Interrupted;
 
 /// The name of a signal that ends runs, for messages.
 inline const char* interrupt_signal_name(int signal_number) {
@@ -72,7 +72,8 @@ inline int run_main(const std::string& name, const std::function<int()>& body) {
 }
 
 /// Is `entry` (a name inside an output folder) a file that some springs app writes there? The
-/// summary (and a temporary one left by a killed run), every CSV, and frame folders frames*.
+/// summary and the schema (and temporary ones left by a killed run), every CSV, and frame
+/// folders frames*.
 inline bool is_springs_output(const std::filesystem::directory_entry& entry) {
   const std::string name = entry.path().filename().string();
   std::error_code ec;
@@ -81,7 +82,8 @@ inline bool is_springs_output(const std::filesystem::directory_entry& entry) {
   const auto ends_with = [&](const std::string& tail) {
     return name.size() >= tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
   };
-  return name == "summary.json" || name.rfind("summary.json.tmp-", 0) == 0 || ends_with(".csv");
+  return name == "summary.json" || name.rfind("summary.json.tmp-", 0) == 0 || name == "schema.json" ||
+         name.rfind("schema.json.tmp-", 0) == 0 || ends_with(".csv");
 }
 
 /// Creates the output folder (after every input was validated) and clears an earlier run's
@@ -137,21 +139,6 @@ inline void save_summary(const std::filesystem::path& out, const Json& summary) 
   io::write_file_atomically(path.string(), json_text(summary));
 }
 
-/// The number of steps of `duration` [time] at `dt` [time], refused up front (UsageError naming
-/// `what`) when it is below `min_steps` (0 or 1 step answers no question: no period, no fit, no
-/// decay) or above max_steps (which also keeps the count from overflowing).
-constexpr double max_steps = 1e12;
-inline long step_count(double duration, double dt, const std::string& what, long min_steps = 2) {
-  const double n = duration / dt;
-  if (!(n >= static_cast<double>(min_steps) - 0.5) || !(n <= max_steps)) {
-    std::ostringstream msg;
-    msg << what << " = " << duration << " at dt = " << dt << " is " << n << " steps (allowed: " << min_steps
-        << " to " << max_steps << " steps); change the time or --dt";
-    throw UsageError(msg.str());
-  }
-  return static_cast<long>(std::llround(n));
-}
-
 /// Refuses (UsageError) a scene whose start is already out of the range of double: forces or
 /// energies (or accelerations f/m) that are not finite at t = 0, from extreme but finite parameters (ks = 1e308,
 /// m = 1e-300). Call on the scene's model before any output; it works on a copy.
@@ -182,37 +169,6 @@ inline Json summary_head(const std::string& app_name, const Parameters& params) 
   s["parameter_sources"] = params.sources_json();
   if (!params.scenario_path().empty()) s["scenario_file"] = params.scenario_path();
   return s;
-}
-
-/// The time step of a run for summary.json: the estimate, the limit, dt, substeps, auto and forced.
-inline Json time_step_json(const TimeStepPlan& p) {
-  Json j = Json::object();
-  j["omega_max"] = p.estimate.omega_max;
-  j["damping_rate"] = p.estimate.damping_rate;
-  j["leapfrog_dt_limit"] = p.estimate.leapfrog_dt;
-  j["integrator"] = integrator_name(p.integrator);
-  j["dt_limit"] = p.limit;
-  j["dt"] = p.dt;
-  j["substeps"] = p.substeps;
-  j["dt_used"] = p.dt_used;
-  j["auto"] = p.automatic;
-  j["safety_fraction"] = auto_time_step_fraction;
-  j["forced"] = p.forced;
-  return j;
-}
-
-/// Records how a run ended in the summary ("status", and "error" for a blow-up).
-inline void record_status(Json& summary, const RunResult& r) {
-  summary["status"] = run_status_name(r.status);
-  summary["steps_taken"] = r.steps;
-  summary["time_reached"] = r.time;
-  if (r.status == RunStatus::interrupted) summary["signal"] = interrupt_signal();
-}
-inline void record_failure(Json& summary, const SimulationError& e) {
-  summary["status"] = "failed";
-  summary["error"] = e.what();
-  summary["failed_at_step"] = e.step();
-  summary["failed_at_time"] = e.time();
 }
 
 }  // namespace springs::app

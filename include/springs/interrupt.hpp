@@ -40,4 +40,8 @@ inline bool interrupt_requested() { return detail::interrupt_flag() != 0; }
 /// The signal that asked the run to stop (SIGINT, SIGTERM or SIGHUP), or 0 if none did.
 inline int interrupt_signal() { return static_cast<int>(detail::interrupt_flag()); }
 
+/// Thrown by an experiment of several runs when a signal stopped one of them, to skip the work
+/// after it; the results finished before it are the caller's to keep.
+struct Interrupted {};
+
 }  // namespace springs

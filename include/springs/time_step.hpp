@@ -23,6 +23,23 @@ constexpr double auto_time_step_fraction = 0.5;
 /// (a margin for contacts and for the linearisation of the estimate).
 constexpr double substep_limit_fraction = 0.9;
 
+/// The most steps a run may take (it also keeps a step count from overflowing a long).
+constexpr double max_steps = 1e12;
+
+/// The number of steps of `duration` [time] at `dt` [time], refused up front with
+/// std::invalid_argument (exit 2 in the apps) naming `what` when it is below `min_steps` (0 or 1
+/// step answers no question: no period, no fit, no decay) or above max_steps.
+inline long step_count(double duration, double dt, const std::string& what, long min_steps = 2) {
+  const double n = duration / dt;
+  if (!(n >= static_cast<double>(min_steps) - 0.5) || !(n <= max_steps)) {
+    std::ostringstream msg;
+    msg << what << " = " << duration << " at dt = " << dt << " is " << n << " steps (allowed: " << min_steps << " to "
+        << max_steps << " steps); change the time or --dt";
+    throw std::invalid_argument(msg.str());
+  }
+  return static_cast<long>(std::llround(n));
+}
+
 /// What the user asked for.
 struct TimeStepRequest {
   double dt = 1e-3;         ///< the step asked for [time]; ignored when automatic
@@ -31,6 +48,8 @@ struct TimeStepRequest {
   bool has_substeps = false;  ///< the app offers --substeps (named in the refusal)
   bool force = false;       ///< run even above the limit
   double fallback = 1e-3;   ///< dt for auto when nothing limits the step (no springs, no damping) [time]
+  double duration = 0.0;    ///< the run's simulated time [time]; 0: the plan counts no steps
+  std::string duration_option = "--t-end";  ///< the option that set it, for the refusal
 };
 
 /// The time step of a run and where it came from.
@@ -43,6 +62,8 @@ struct TimeStepPlan {
   double dt_used = 0.0;        ///< dt / substeps, the step integrated with [time]
   bool automatic = false;      ///< dt = auto_time_step_fraction * limit (or of leap-frog's, see plan_time_step)
   bool forced = false;         ///< dt_used is not below the limit: run because of force
+  long steps = 0;              ///< steps of dt over the request's duration (0 without one)
+  long integrator_steps = 0;   ///< steps of dt_used: steps x substeps
 };
 
 /// Plans the step of integrator `kind` on a scene with stiffest mode `est`:
@@ -52,7 +73,9 @@ struct TimeStepPlan {
 ///     `fallback`;
 ///   substeps 0: ceil(dt / (substep_limit_fraction limit)) equal substeps (1 without a finite limit);
 ///   otherwise the request's substeps, and dt/substeps at or above the limit is refused with
-///     std::invalid_argument (exit 2 in the apps) naming the limit and the ways out, unless force.
+///     std::invalid_argument (exit 2 in the apps) naming the limit and the ways out, unless force;
+///   steps: the duration at dt (step_count: too few or too many are refused), counted once here
+///     for the run to take.
 inline TimeStepPlan plan_time_step(IntegratorKind kind, const StabilityEstimate& est, const TimeStepRequest& r) {
   if (!std::isfinite(est.omega_max) || !std::isfinite(est.damping_rate)) {
     std::ostringstream msg;
@@ -105,7 +128,28 @@ inline TimeStepPlan plan_time_step(IntegratorKind kind, const StabilityEstimate&
     }
     p.forced = true;
   }
+  if (r.duration > 0.0) {
+    p.steps = step_count(r.duration, p.dt, r.duration_option);
+    step_count(r.duration, p.dt_used, r.duration_option);  // the substeps too stay below max_steps
+    p.integrator_steps = p.steps * p.substeps;
+  }
   return p;
+}
+
+/// The time step's field table (springs/io/describe.hpp).
+template <class F>
+void describe(F& f, const TimeStepPlan& p) {
+  f.field("omega_max", p.estimate.omega_max, "1/time", "highest angular frequency of the scene's springs at the start");
+  f.field("damping_rate", p.estimate.damping_rate, "1/time", "damping force per velocity per mass of that mode");
+  f.field("leapfrog_dt_limit", p.estimate.leapfrog_dt, "time", "leap-frog's largest stable step for that mode");
+  f.field("integrator", std::string(integrator_name(p.integrator)), "", "the integrator of the run");
+  f.field("dt_limit", p.limit, "time", "the integrator's largest stable step (0: none, inf: any)");
+  f.field("dt", p.dt, "time", "the output (sampling) step");
+  f.field("substeps", p.substeps, "1", "integrator steps per dt");
+  f.field("dt_used", p.dt_used, "time", "dt / substeps, the step integrated with");
+  f.field("auto", p.automatic, "", "dt was chosen as safety_fraction of the limit (--dt auto)");
+  f.field("safety_fraction", auto_time_step_fraction, "1", "the fraction of the limit --dt auto takes");
+  f.field("forced", p.forced, "", "dt_used is not below the limit: run anyway because of --force");
 }
 
 /// One line for stdout: the estimate, the limit and the step.

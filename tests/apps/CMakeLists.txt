@@ -1,5 +1,6 @@
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
+
 # springs_app_test(NAME <test> APP <target> [ARGS <arg>...] [EXPECT_CODE <n>] [STDERR_REGEX <re>]
 #                  [CHECKS <python expression>...] [NO_OUTPUT] [NO_SUMMARY] [STALE]
 #                  [FSIZE <bytes>] [WHOLE_ROWS <csv file>])
@@ -161,11 +162,11 @@ springs_app_test(NAME frames.bad_size APP ex2_spring ARGS --part a --frames --si
 if(SPRINGS_HAVE_RENDER)
   # 1 time unit at 30 frames per time unit: frames at t = 0, 1/30, ..., 1 (31 of them).
   springs_app_test(NAME frames.ex2_part_d APP ex2_spring ARGS --part d --t-end 1 --frames --size 320x180
-    CHECKS "s['results']['d']['frames']['frames'] == 31" "s['results']['d']['frames']['encode_ms_per_frame'] > 0")
+    CHECKS "s['frames']['d']['frames'] == 31" "s['frames']['d']['encode_ms_per_frame'] > 0")
   springs_app_test(NAME frames.ex1 APP ex1_random ARGS --steps 30 --frames --size 160x90
     CHECKS "s['frames']['frames'] == 10")
   springs_app_test(NAME frames.ex3 APP ex3_micro ARGS --v0 7 --t-end 0.2 --frames --size 320x180
-    CHECKS "s['results']['frames']['frames'] >= 24")
+    CHECKS "s['frames']['frames'] >= 24")
 else()
   springs_app_test(NAME frames.unavailable APP ex2_spring ARGS --part a --frames EXPECT_CODE 2
     STDERR_REGEX "this build has no rendering" NO_OUTPUT)
@@ -173,7 +174,7 @@ endif()
 
 # ---- bonus1 ---------------------------------------------------------------------------------------
 springs_app_test(NAME bonus1.default APP bonus1_slide3d ARGS --scenario ${S}/bonus1_default.toml
-  CHECKS "s['status'] == 'stopped'" "s['results']['end'] == 'left_surface'" "s['floor'] == 'spheres'"
+  CHECKS "s['status'] == 'stopped'" "s['results']['end'] == 'left_surface'" "s['parameters']['floor'] == 'spheres'"
          "0.05 < s['results']['friction']['mu'] < 0.4" "s['results']['friction']['trusted']"
          "abs(s['results']['mu_from_impulse'] - s['results']['friction']['mu']) < 0.05"
          "len(s['results']['impulse']) == 3" "s['results']['energy']['dissipated'] > 0"
@@ -183,7 +184,7 @@ springs_app_test(NAME bonus1.micro APP bonus1_slide3d ARGS --scenario ${S}/bonus
          "s['results']['energy']['max_total_drift_relative_to_initial_kinetic'] < 2e-3")
 # One layer on cylinders is the 2D run of ex4a (test_slide3d.cpp checks it to round-off).
 springs_app_test(NAME bonus1.cylinders_one_layer APP bonus1_slide3d ARGS --floor cylinders --layers 1
-  CHECKS "s['floor'] == 'cylinders'" "s['results']['contacts'] == 29" "abs(s['results']['friction']['mu'] - 0.167841) < 1e-5")
+  CHECKS "s['parameters']['floor'] == 'cylinders'" "s['results']['contacts'] == 29" "abs(s['results']['friction']['mu'] - 0.167841) < 1e-5")
 springs_app_test(NAME bonus1.direction_45 APP bonus1_slide3d ARGS --direction 45 --circles 40 --floor-depth 40 --layout positions
   CHECKS "abs(s['results']['direction_of_travel'][0] - 0.5 ** 0.5) < 1e-12" "s['results']['friction']['trusted']"
          "s['parameters']['layout'] == 'positions'")
@@ -199,7 +200,7 @@ springs_app_test(NAME bonus1.unstable_refused APP bonus1_slide3d ARGS --ks 1000 
   STDERR_REGEX "dt/substeps = 0.01 is not below the leapfrog stability limit" NO_OUTPUT)
 if(SPRINGS_HAVE_RENDER)
   springs_app_test(NAME frames.bonus1 APP bonus1_slide3d ARGS --t-end 0.2 --frames --size 160x90
-    CHECKS "s['results']['frames']['frames'] >= 12")
+    CHECKS "s['frames']['frames'] >= 12")
 endif()
 
 # ---- bonus3_gas -----------------------------------------------------------------------------------
@@ -209,7 +210,7 @@ endif()
 # are elastic: E_k changes by round-off only.
 springs_app_test(NAME bonus3.part_a APP bonus3_gas ARGS --scenario ${S}/bonus3_a.toml
   CHECKS "s['status'] == 'completed'" "s['parameters']['seed'] == 1"
-         "abs(s['results']['a']['pressure_wall_Pa']['mean'] - s['results']['a']['pressure_finite_box_Pa']) < 4 * s['results']['a']['pressure_wall_Pa']['standard_error'] + 1e-4 * s['results']['a']['pressure_ideal_Pa']"
+         "abs(s['results']['a']['pressure_wall_Pa'] - s['results']['a']['pressure_finite_box_Pa']) < 4 * s['results']['a']['pressure_wall_Pa_error'] + 1e-4 * s['results']['a']['pressure_ideal_Pa']"
          "s['results']['a']['ratio_wall_to_ideal'] > 1.02"
          "s['results']['a']['kinetic_energy_max_relative_change'] < 1e-12"
          "abs(s['results']['centre_side_m'] - 1.25912e-08) < 1e-12")
@@ -239,7 +240,7 @@ if(SPRINGS_HAVE_RENDER)
   # u = 300 m/s closes the box in 3 L_c / (2u) = 0.063 ns; at 0.1 ns per second of video and 30 frames/s
   # the frames are 3.3 ps apart: t = 0, 3.3 ps, ..., 19 of them.
   springs_app_test(NAME bonus3.frames APP bonus3_gas ARGS --part b --wall-speed 300 --frames --size 160x120 --playback-speed 1e-10
-    CHECKS "s['results']['b']['frames']['frames'] == 19")
+    CHECKS "s['frames']['b']['frames'] == 19")
 endif()
 
 # ---- bonus2_marble --------------------------------------------------------------------------------
@@ -298,7 +299,7 @@ springs_app_test(NAME write.csv_fails APP ex1_random ARGS --steps 100000 FSIZE 2
   STDERR_REGEX "cannot write .*ex1_positions.csv: File too large" NO_SUMMARY WHOLE_ROWS ex1_positions.csv)
 # 2 steps make a CSV of about 300 bytes, but the summary (about 2.6 kB) crosses a 1.5 kB limit:
 springs_app_test(NAME write.summary_fails APP ex1_random ARGS --steps 2 FSIZE 1500 EXPECT_CODE 1
-  STDERR_REGEX "cannot write .*summary.json.tmp-[0-9]+: File too large" NO_SUMMARY WHOLE_ROWS ex1_positions.csv)
+  STDERR_REGEX "cannot write .*(schema|summary).json.tmp-[0-9]+: File too large" NO_SUMMARY WHOLE_ROWS ex1_positions.csv)
 if(SPRINGS_HAVE_RENDER)
   # A 1280x720 frame is about 20 kB, the 20-step CSV about 3 kB: a 6 kB limit stops the first frame
   # written (either of the two encoder threads may report its frame first).

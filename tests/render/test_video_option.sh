@@ -27,7 +27,7 @@ fail() { echo "FAIL: $*"; status=1; }
 [[ -f "$work/run.mp4" ]] || fail "no run.mp4"
 [[ ! -e "$work/run.mp4.partial" ]] || fail "run.mp4.partial left behind"
 [[ ! -e "$work/out/frames" ]] || fail "a frame folder was written with --video"
-reported=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['results']['frames']['frames'])" \
+reported=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['frames']['frames'])" \
   "$work/out/summary.json")
 counted=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames \
   -of default=noprint_wrappers=1:nokey=1 "$work/run.mp4")

@@ -255,4 +255,37 @@ inline SlidingPhases split_sliding_phases(const std::vector<double>& t, const st
   return p;
 }
 
+/// The friction fit's field table (springs/io/describe.hpp).
+template <class F>
+void describe(F& f, const FrictionFit& x) {
+  f.answer("mu", x.mu, x.mu_error, "1",
+           "friction coefficient -a/g from the straight-line fit of v_slide(t) over the decelerating phase; its "
+           "error from the fit's residuals, widened for their lag-1 correlation");
+  f.field("mu_error_independent_samples", x.fit.slope_error / (x.g > 0.0 ? x.g : 1.0), "1",
+          "the error mu would have with independent residuals");
+  f.field("slope", x.fit.slope, "length/time^2", "a, the fitted deceleration (negative while slowing)");
+  f.field("intercept", x.fit.intercept, "length/time", "the fitted line's value at t = 0");
+  f.field("r_squared", x.fit.r_squared, "1", "coefficient of determination of the fit");
+  f.field("residual_sd", x.fit.residual_sd, "length/time", "standard deviation of the residuals");
+  f.field("lag1_autocorrelation", x.fit.lag1_autocorrelation, "1", "correlation of neighbouring residuals");
+  f.field("points", x.fit.points, "1", "samples in the fit");
+  f.field("t_begin", x.t_begin, "time", "first sample of the fit");
+  f.field("t_end", x.t_end, "time", "last sample of the fit");
+  f.answer("trusted", x.trusted, "", "every criterion of a usable fit holds");
+  f.answer("verdict", x.verdict, "", "ok, or why mu is not to be trusted");
+}
+
+/// The phases' field table (springs/io/describe.hpp).
+template <class F>
+void describe(F& f, const SlidingPhases& p) {
+  f.field("t_begin", p.t_begin, "time", "first sample of the sliding phase");
+  f.field("deceleration_end", p.t_break, "time", "last sample of the deceleration (t_end without a creep)");
+  f.field("t_end", p.t_end, "time", "last sample");
+  f.field("creeping", p.creeping, "", "a slow creep followed the deceleration");
+  f.field("deceleration_slope", p.deceleration_slope, "length/time^2", "slope of v_slide over the deceleration");
+  f.field("creep_slope", p.creep_slope, "length/time^2", "slope of v_slide over the creep");
+  f.field("creep_mean_speed", p.creep_mean_speed, "length/time", "mean of v_slide over the creep");
+  f.field("creep_duration", p.creep_duration, "time", "length of the creep, left out of the fit");
+}
+
 }  // namespace springs::analysis

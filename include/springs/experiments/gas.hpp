@@ -19,10 +19,12 @@
 #include <springs/simulation.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <functional>
 #include <numeric>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -333,6 +335,7 @@ struct GasLawResult {
   std::int64_t pair_collisions = 0, wall_collisions = 0, events = 0;
   double mean_free_time = 0.0;           ///< measured N t / (2 pair collisions) [s]
   double mean_free_time_enskog = 0.0;    ///< [s]
+  std::string answer;                    ///< the answer in words (part of GasStudy's)
 };
 
 /// Part (a): the gas at rest in its box, the pressure measured in blocks until its relative
@@ -402,6 +405,16 @@ GasLawResult run_gas_law(const GasDefinition& g, const GasLawSettings& s,
   r.events = gas.tally().events();
   r.mean_free_time = r.pair_collisions > 0 ? n * r.time / (2.0 * static_cast<double>(r.pair_collisions)) : 0.0;
   r.mean_free_time_enskog = mean_free_time<Dim>(n / r.volume, 2.0 * g.radius, r.temperature, g.mass, r.packing_fraction);
+  std::ostringstream a;
+  a << "(a) P on the walls = " << r.pressure_wall.mean << " +- " << r.pressure_wall.error << " Pa over " << r.blocks
+    << " blocks of " << r.block_duration << " s (" << r.pair_collisions << " pair and " << r.wall_collisions
+    << " wall collisions); NkT/V = " << r.pressure_ideal << " Pa at the measured T = " << r.temperature
+    << " K, ratio " << r.pressure_wall.mean / r.pressure_ideal << " +- " << r.pressure_wall.error / r.pressure_ideal
+    << ". Hard spheres: B2 " << r.pressure_second_virial << ", Carnahan-Starling " << r.pressure_carnahan_starling
+    << ", with the walls' cut of the pair term " << r.pressure_finite_box << " Pa. Virial pressure "
+    << r.pressure_virial.mean << " +- " << r.pressure_virial.error << " Pa. E_k conserved to "
+    << r.kinetic_energy_max_relative_change << " relative.\n";
+  r.answer = a.str();
   return r;
 }
 
@@ -439,6 +452,7 @@ struct CompressionResult {
   double wall_work = 0.0;                      ///< [J]
   double energy_balance_error = 0.0;           ///< |E_k(end) - E_k(0) - W| / E_k(end)
   std::int64_t pair_collisions = 0, wall_collisions = 0, events = 0;
+  std::string answer;                          ///< the answer in words (part of GasStudy's)
 };
 
 /// Part (b): start in a cube of volume_factor times part (a)'s centre volume at the temperature
@@ -503,7 +517,198 @@ CompressionResult run_compression(const GasDefinition& g, const CompressionSetti
   r.pair_collisions = gas.tally().pair_collisions;
   r.wall_collisions = gas.tally().wall_collisions;
   r.events = gas.tally().events();
+  std::ostringstream a;
+  a << "(b) walls closing at u = " << r.wall_speed << " m/s (u/sqrt(kT/m) = " << r.wall_speed / r.thermal_speed
+    << "), side " << r.box_side_initial << " -> " << r.box_side_final << " m in " << r.duration << " s: T "
+    << r.temperature_initial << " -> " << r.temperature_final << " K, a factor " << r.ratio
+    << "; the adiabat T V^(2/3) = const gives " << r.ratio_adiabat_ideal << ", with hard spheres "
+    << r.ratio_adiabat_hard_spheres << ". The walls did " << r.wall_work
+    << " J of work on the molecules they hit, which is where the heat comes from.\n";
+  r.answer = a.str();
   return r;
+}
+
+// ---- The exercise: both parts and a sweep of wall speeds -------------------------------------
+
+/// What to run of bonus exercise 3.
+struct GasStudySettings {
+  bool part_a = true, part_b = true;
+  GasLawSettings law;
+  CompressionSettings compression;
+  std::vector<double> sweep_speeds;  ///< part (b) again at each of these wall speeds [m/s]
+};
+
+/// What the study's runs report as they go: part (a)'s blocks, part (b)'s samples, each wall
+/// speed of the sweep, and the frames of (a) and (b).
+template <int Dim>
+struct GasStudyObservers {
+  std::function<void(const GasLawBlock&)> on_block;
+  std::function<void(const CompressionSample&)> on_sample;
+  std::function<void(const CompressionResult&)> on_sweep_point;
+  GasFrames<Dim> frames_a, frames_b;
+};
+
+/// Bonus exercise 3 as a whole.
+struct GasStudy {
+  RunStatus status = RunStatus::completed;
+  double centre_volume = 0.0;      ///< V = N k T / P of part (a) [m^3]
+  double centre_side = 0.0;        ///< L_c = V^(1/3) [m]
+  double box_side = 0.0;           ///< L = L_c + 2 r [m]
+  double temperature_drawn = 0.0;  ///< temperature of the drawn velocities [K]
+  std::optional<GasLawResult> a;
+  std::optional<CompressionResult> b;
+  std::vector<CompressionResult> b_sweep;
+  double wall_seconds = 0.0;       ///< [s]
+  std::string answer;              ///< the answers in words
+};
+
+/// Runs part (a), then (b) and its sweep, each only if the one before was not interrupted.
+template <int Dim>
+GasStudy run_gas_study(const GasDefinition& g, const GasStudySettings& s, const GasStudyObservers<Dim>& observers = {}) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  GasStudy r;
+  r.centre_volume = centre_volume<Dim>(g);
+  r.centre_side = centre_side<Dim>(g);
+  r.box_side = r.centre_side + 2.0 * g.radius;
+  r.temperature_drawn = temperature_of<Dim>(0.5 * g.mass * initial_state<Dim>(g, r.centre_side).v.squaredNorm(), g.particles);
+  std::ostringstream answer;
+  if (s.part_a) {
+    r.a = run_gas_law<Dim>(g, s.law, observers.on_block, observers.frames_a);
+    r.status = r.a->status;
+    answer << r.a->answer;
+  }
+  if (s.part_b && r.status != RunStatus::interrupted) {
+    r.b = run_compression<Dim>(g, s.compression, observers.on_sample, observers.frames_b);
+    r.status = r.b->status;
+    answer << r.b->answer;
+    for (std::size_t k = 0; k < s.sweep_speeds.size() && r.status != RunStatus::interrupted; ++k) {
+      if (interrupt_requested()) {
+        r.status = RunStatus::interrupted;
+        break;
+      }
+      CompressionSettings cs = s.compression;
+      cs.wall_speed = s.sweep_speeds[k];
+      CompressionResult c = run_compression<Dim>(g, cs);
+      if (c.status == RunStatus::interrupted) {
+        r.status = RunStatus::interrupted;
+        break;
+      }
+      if (observers.on_sweep_point) observers.on_sweep_point(c);
+      answer << "    u = " << cs.wall_speed << " m/s: T_final/T_0 = " << c.ratio << "\n";
+      r.b_sweep.push_back(std::move(c));
+    }
+  }
+  r.answer = answer.str();
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return r;
+}
+
+// ---- Field tables (springs/io/describe.hpp) ----------------------------------------------------
+
+/// One wall speed of part (b)'s sweep, a row of its CSV file.
+struct WallSpeedRow {
+  const CompressionResult* result = nullptr;
+};
+template <class F>
+void describe(F& f, const WallSpeedRow& w) {
+  static const CompressionResult none;
+  const CompressionResult& c = w.result ? *w.result : none;
+  f.field("u", c.wall_speed, "m/s", "wall speed");
+  f.field("u/v_thermal", c.wall_speed / c.thermal_speed, "1", "wall speed over the thermal speed sqrt(k T_0 / m)");
+  f.field("T_final/T_0", c.ratio, "1", "temperature ratio of the compression");
+  f.field("adiabat_ideal", c.ratio_adiabat_ideal, "1", "(V_0 / V_1)^(2/3), the ideal gas's adiabat");
+  f.field("adiabat_hard_spheres", c.ratio_adiabat_hard_spheres, "1", "the Carnahan-Starling adiabat");
+}
+
+/// A row of part (a)'s time series, one per block.
+template <class F>
+void describe(F& f, const GasLawBlock& b) {
+  f.field("t", b.t_end, "s", "end of the block");
+  f.field("E_k", b.kinetic_energy, "J", "kinetic energy at the block's end");
+  f.field("P_wall", b.pressure_wall, "Pa", "wall pressure over the block, sum |dp| / (t A) (Eq. 36)");
+  f.field("P_virial", b.pressure_virial, "Pa", "pressure from the collision virial, (N k T + W / (3 t)) / V");
+  f.field("pair_collisions", static_cast<double>(b.pair_collisions), "1", "pair collisions in the block");
+  f.field("wall_collisions", static_cast<double>(b.wall_collisions), "1", "wall collisions in the block");
+}
+
+template <class F>
+void describe(F& f, const GasLawResult& r) {
+  f.field("status", std::string(run_status_name(r.status)), "", "how part (a) ended");
+  f.field("temperature_K", r.temperature, "K", "temperature from the kinetic energy, 2 E_k / (3 N k)");
+  f.field("packing_fraction", r.packing_fraction, "1", "N v_sphere / V");
+  f.field("block_duration_s", r.block_duration, "s", "length of a block of the pressure's error estimate");
+  f.field("blocks", r.blocks, "1", "blocks run");
+  f.field("time_s", r.time, "s", "simulated time");
+  f.answer("pressure_wall_Pa", r.pressure_wall.mean, r.pressure_wall.error, "Pa",
+           "pressure on the walls, sum |dp| / (t A) (Eq. 36); its error from the block means");
+  f.field("pressure_wall_error_double_blocks_Pa", r.pressure_wall_error_double_blocks, "Pa",
+          "the same error from blocks twice as long (close to it: the blocks are independent)");
+  f.answer("pressure_virial_Pa", r.pressure_virial.mean, r.pressure_virial.error, "Pa",
+           "pressure from the collision virial, (N k T + W / (3 t)) / V");
+  f.answer("pressure_ideal_Pa", r.pressure_ideal, "Pa", "N k T / V, the ideal gas law (Eq. 35)");
+  f.field("pressure_ideal_wall_to_wall_volume_Pa", r.pressure_ideal_box_volume, "Pa",
+          "N k T / L^3, with the wall-to-wall volume instead of the centres'");
+  f.field("pressure_second_virial_Pa", r.pressure_second_virial, "Pa", "N k T / V (1 + B2 N / V), hard spheres");
+  f.field("pressure_carnahan_starling_Pa", r.pressure_carnahan_starling, "Pa", "N k T Z(eta) / V, Carnahan-Starling");
+  f.answer("pressure_finite_box_Pa", r.pressure_finite_box, "Pa",
+           "N k T Z_box / V, hard spheres with the walls' cut of the pair term");
+  f.answer("ratio_wall_to_ideal", r.pressure_wall.mean / r.pressure_ideal, r.pressure_wall.error / r.pressure_ideal, "1",
+           "P V / (N k T)");
+  f.field("kinetic_energy_initial_J", r.kinetic_energy_initial, "J", "kinetic energy at t = 0");
+  f.answer("kinetic_energy_max_relative_change", r.kinetic_energy_max_relative_change, "1",
+           "largest |E_k / E_k(0) - 1| over the blocks: the collisions are elastic");
+  f.field("pair_collisions", static_cast<double>(r.pair_collisions), "1", "pair collisions");
+  f.field("wall_collisions", static_cast<double>(r.wall_collisions), "1", "wall collisions");
+  f.field("events", static_cast<double>(r.events), "1", "events processed (collisions and cell crossings)");
+  f.field("mean_free_time_s", r.mean_free_time, "s", "measured N t / (2 pair collisions)");
+  f.field("mean_free_time_enskog_s", r.mean_free_time_enskog, "s", "Enskog's mean time between pair collisions");
+}
+
+/// A row of part (b)'s time series.
+template <class F>
+void describe(F& f, const CompressionSample& c) {
+  f.field("t", c.t, "s", "time");
+  f.field("L", c.box_side, "m", "wall-to-wall side of the box");
+  f.field("L_c", c.centre_side, "m", "side the centres reach, L - 2r");
+  f.field("E_k", c.kinetic_energy, "J", "kinetic energy");
+  f.field("T", c.temperature, "K", "temperature, 2 E_k / (3 N k)");
+  f.field("T_adiabat_ideal", c.temperature_adiabat_ideal, "K", "T_0 (V_0 / V)^(2/3), the ideal gas's adiabat");
+  f.field("T_adiabat_hard_spheres", c.temperature_adiabat_hard_spheres, "K", "the Carnahan-Starling adiabat");
+  f.field("W_walls", c.wall_work, "J", "work the walls did on the molecules so far");
+}
+
+template <class F>
+void describe(F& f, const CompressionResult& c) {
+  f.field("status", std::string(run_status_name(c.status)), "", "how the compression ended");
+  f.field("wall_speed_m_per_s", c.wall_speed, "m/s", "u, the speed of every wall");
+  f.field("thermal_speed_m_per_s", c.thermal_speed, "m/s", "sqrt(k T_0 / m)");
+  f.field("box_side_initial_m", c.box_side_initial, "m", "wall-to-wall side at the start");
+  f.field("box_side_final_m", c.box_side_final, "m", "wall-to-wall side at the end");
+  f.field("duration_s", c.duration, "s", "time the walls moved");
+  f.field("temperature_initial_K", c.temperature_initial, "K", "temperature at the start");
+  f.answer("temperature_final_K", c.temperature_final, "K", "temperature at the end");
+  f.answer("ratio", c.ratio, "1", "T_final / T_0");
+  f.answer("ratio_adiabat_ideal", c.ratio_adiabat_ideal, "1", "(V_0 / V_1)^(2/3), the ideal gas's adiabat");
+  f.field("ratio_adiabat_hard_spheres", c.ratio_adiabat_hard_spheres, "1", "the Carnahan-Starling adiabat");
+  f.field("ratio_adiabat_wall_to_wall_volume", c.ratio_adiabat_box_volume, "1",
+          "the ideal adiabat with wall-to-wall volumes");
+  f.field("wall_work_J", c.wall_work, "J", "work the walls did");
+  f.field("energy_balance_error", c.energy_balance_error, "1", "|E_k(end) - E_k(0) - W| / E_k(end)");
+  f.field("pair_collisions", static_cast<double>(c.pair_collisions), "1", "pair collisions");
+  f.field("wall_collisions", static_cast<double>(c.wall_collisions), "1", "wall collisions");
+}
+
+template <class F>
+void describe(F& f, const GasStudy& r) {
+  f.field("centre_volume_m3", r.centre_volume, "m^3", "V = N k T / P, the volume the centres reach in part (a)");
+  f.field("centre_side_m", r.centre_side, "m", "L_c = V^(1/3)");
+  f.field("box_side_m", r.box_side, "m", "L = L_c + 2 r, wall to wall");
+  f.field("temperature_drawn_K", r.temperature_drawn, "K", "temperature of the drawn velocities");
+  f.optional("a", r.a, "part (a): the gas law");
+  f.optional("b", r.b, "part (b): the compression");
+  f.list("b_sweep", r.b_sweep, "part (b) at each of --sweep-speeds (empty without them)");
+  f.field("wall_seconds", r.wall_seconds, "s", "run time");
+  f.answer("answer", r.answer, "", "the answers in words: part (a), part (b) and its sweep");
 }
 
 }  // namespace springs::experiments

@@ -15,13 +15,19 @@
 #include <springs/model.hpp>
 #include <springs/scenes/net.hpp>
 #include <springs/simulation.hpp>
+#include <springs/stability.hpp>
+#include <springs/time_step.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace springs::experiments {
@@ -259,7 +265,7 @@ MarbleDropResult run_marble_drop(MarbleDropScene& sc, I& integrator, const Marbl
   const bool damped = std::any_of(springs.kd.begin(), springs.kd.end(), [](double k) { return k > 0.0; });
   contact.reserve_moves();
 
-  const long steps = static_cast<long>(std::llround(settings.t_end / dt));
+  const long steps = step_count(settings.t_end, dt, "--t-end");
   const long every = std::max<long>(1, static_cast<long>(std::llround(settings.sample_interval / dt)));
   Matrix3 v_n = s.v;
   Vector3 border_spring_impulse = Vector3::Zero(), drag_impulse = Vector3::Zero();
@@ -458,6 +464,182 @@ MarbleDropResult run_marble_drop(MarbleDropScene& sc, I& integrator, const Marbl
   if (!std::isnan(settle) && settle > 0.9 * result.run.time) settle = std::numeric_limits<double>::quiet_NaN();
   result.settle_time = settle;
   return result;
+}
+
+// ---- The drop as the exercise runs it: the time step, the run, the comparison at rest ----------
+
+/// The drop's time step: the springs' stability limit (plan_time_step), then the no-tunnelling
+/// limit of the first impact.
+struct MarbleDropPlan {
+  TimeStepPlan step;
+  double no_tunnelling_limit = 0.0;  ///< dt at which the first impact closes 10 % of R per step [time]
+  double no_tunnelling_auto = 0.0;   ///< 1 % of R per step, what --dt auto keeps to [time]
+};
+
+/// Plans the step of `scene` for `request` (its duration the run's): --dt auto takes the lower of
+/// the stability and the no-tunnelling choices; a given dt above the no-tunnelling limit is
+/// refused (std::invalid_argument, exit 2 in the apps) unless forced.
+inline MarbleDropPlan plan_marble_drop(const MarbleDropScene& scene, const scenes::NetDefinition& d, IntegratorKind kind,
+                                       const TimeStepRequest& request) {
+  MarbleDropPlan p;
+  p.step = plan_time_step(kind, estimate_stability(scene.model.system, scene.net.springs), request);
+  p.no_tunnelling_auto = tunnelling_time_step(d);        // 1 % of R per step
+  p.no_tunnelling_limit = tunnelling_time_step(d, 0.1);  // 10 % of R per step
+  if (p.step.automatic && p.step.dt > p.no_tunnelling_auto) {
+    p.step.dt = p.step.dt_used = p.no_tunnelling_auto;
+    if (request.duration > 0.0) {
+      p.step.steps = p.step.integrator_steps = step_count(request.duration, p.step.dt, request.duration_option);
+    }
+  } else if (!p.step.automatic && p.step.dt > p.no_tunnelling_limit && !request.force) {
+    std::ostringstream msg;
+    msg << "--dt " << request.dt << " lets the first impact (speed " << std::sqrt(2.0 * d.g * d.drop_height)
+        << ") close more than 10 % of the marble radius per step (limit " << p.no_tunnelling_limit
+        << "), so net particles could pass through the marble; use --dt auto, a smaller --dt, or --force";
+    throw std::invalid_argument(msg.str());
+  }
+  return p;
+}
+
+/// The dynamics' rest against the static equilibrium.
+struct RestComparison {
+  analysis::StaticEquilibrium rest;  ///< the static solution
+  double marble_y_difference = 0.0;  ///< dynamics - static, marble centre [length]
+  double sag_difference = 0.0;       ///< static - dynamics, lowest net point [length]
+  double tolerance = 0.0;            ///< what the dynamics can reach [length]
+  bool agree = false;                ///< |marble_y_difference| <= tolerance
+};
+
+/// Compares the end of a drop with the static equilibrium of its definition. The marble still
+/// swings by tail_swing at the end, and the penalty contact of the static solve leaves it
+/// max_penetration deeper: that is the tolerance.
+inline RestComparison compare_with_rest(const MarbleDropResult& r, const scenes::NetDefinition& d) {
+  RestComparison c;
+  c.rest = static_rest(d);
+  c.tolerance = r.tail_swing + c.rest.max_penetration + 1e-4 * d.marble_radius;
+  c.marble_y_difference = r.last.marble_y - c.rest.marble_y;
+  c.sag_difference = c.rest.lowest_net_y - r.last.lowest_net_y;
+  c.agree = std::abs(c.marble_y_difference) <= c.tolerance;
+  return c;
+}
+
+/// A drop and what it is measured against: the free weight and the static rest.
+struct MarbleDropStudy {
+  MarbleDropResult drop;
+  double weight_free = 0.0;            ///< g (M + m (n-2)^2), the weight the border carries at rest [force]
+  std::optional<RestComparison> rest;  ///< the static equilibrium (when asked for and not interrupted)
+};
+
+/// Runs the drop (run_marble_drop) and, when `static_solve` is set and the run was not
+/// interrupted, compares its end with the static equilibrium.
+template <class I, class OnSample>
+MarbleDropStudy run_marble_study(MarbleDropScene& scene, const scenes::NetDefinition& d, I& integrator,
+                                 const MarbleDropSettings& settings, bool static_solve, OnSample&& on_sample) {
+  MarbleDropStudy s;
+  s.drop = run_marble_drop(scene, integrator, settings, std::forward<OnSample>(on_sample));
+  s.weight_free = d.g * (d.marble_mass + d.particle_mass * static_cast<double>((d.n - 2) * (d.n - 2)));
+  if (static_solve && s.drop.run.status != RunStatus::interrupted) s.rest = compare_with_rest(s.drop, d);
+  return s;
+}
+
+// ---- Field tables (springs/io/describe.hpp) ----------------------------------------------------
+
+/// A row of marble.csv.
+template <class F>
+void describe(F& f, const MarbleSample& m) {
+  f.field("t", m.t, "time", "time of the sample");
+  f.field("y_marble", m.marble_y, "length", "height of the marble's centre");
+  f.field("vy_marble", m.marble_vy, "length/time", "its vertical velocity");
+  f.field("y_lowest_net", m.lowest_net_y, "length", "lowest net particle");
+  f.field("touching", static_cast<double>(m.touching), "particles", "net particles inside the marble");
+  f.field("E_k", m.energies.kinetic, "energy", "kinetic energy");
+  f.field("E_gravity", m.energies.potential, "energy", "potential energy in gravity");
+  f.field("E_spring", m.energies.spring, "energy", "spring energy");
+  f.field("W_damping", m.damping_loss, "energy", "energy dissipated by the damping and the drag so far");
+  f.field("W_contact", m.contact_loss, "energy", "kinetic energy lost in inelastic contacts so far");
+  f.field("E_contact_discretisation", m.contact_discretisation, "energy", "energy the discrete contact added so far");
+  f.field("E_balance", m.energy_balance(), "energy", "E_k + E_gravity + E_spring + W_damping + W_contact - E_contact_discretisation");
+  f.field("Px", m.momentum[0], "mass length/time", "momentum of the free particles, x");
+  f.field("Py", m.momentum[1], "mass length/time", "momentum of the free particles, y");
+  f.field("Pz", m.momentum[2], "mass length/time", "momentum of the free particles, z");
+  f.field("Jy_gravity", m.gravity_impulse[1], "mass length/time", "impulse of gravity since t = 0, y");
+  f.field("Jx_border", m.border_impulse[0], "mass length/time", "impulse of the fixed border, x");
+  f.field("Jy_border", m.border_impulse[1], "mass length/time", "impulse of the fixed border, y");
+  f.field("Jz_border", m.border_impulse[2], "mass length/time", "impulse of the fixed border, z");
+  f.field("Jy_drag", m.drag_impulse[1], "mass length/time", "impulse of the air drag, y");
+  f.field("momentum_residual", m.momentum_residual, "mass length/time", "|P - P(0) - J_gravity - J_border - J_drag|");
+  f.field("Fy_border", m.border_force[1], "force", "the border's force on the free particles, y");
+}
+
+template <class F>
+void describe(F& f, const Bounce& b) {
+  f.field("impact_time", b.impact_time, "time", "first contact of the falling marble");
+  f.field("impact_vy", b.impact_vy, "length/time", "the marble's vertical velocity then");
+  f.field("takeoff_time", b.takeoff_time, "time", "last contact before the flight");
+  f.field("takeoff_vy", b.takeoff_vy, "length/time", "the vertical velocity then");
+  f.field("apex_height", b.apex_height, "length", "highest point of the marble's bottom in the flight after it");
+  f.answer("apparent_restitution", b.apparent_restitution(), "1", "-takeoff_vy / impact_vy");
+}
+
+template <class F>
+void describe(F& f, const RestComparison& c) {
+  f.field("converged", c.rest.converged, "", "the static solve converged");
+  f.field("iterations", c.rest.iterations, "1", "Newton iterations");
+  f.field("marble_y", c.rest.marble_y, "length", "height of the marble's centre at rest");
+  f.field("lowest_net_y", c.rest.lowest_net_y, "length", "lowest net particle at rest");
+  f.answer("sag", -c.rest.lowest_net_y, "length", "the static sag");
+  f.field("border_reaction_y", c.rest.border_reaction_y, "force", "vertical force of the border at rest");
+  f.field("max_penetration", c.rest.max_penetration, "length", "deepest net particle inside the marble (penalty contact)");
+  f.field("marble_y_difference", c.marble_y_difference, "length", "dynamics - static, the marble's centre");
+  f.field("sag_difference", c.sag_difference, "length", "static - dynamics, the lowest net point");
+  f.field("tolerance", c.tolerance, "length", "what the dynamics can reach: tail swing + penetration + 1e-4 R");
+  f.answer("agree", c.agree, "", "|marble_y_difference| <= tolerance");
+}
+
+template <class F>
+void describe(F& f, const MarbleDropStudy& s) {
+  const MarbleDropResult& r = s.drop;
+  f.answer("largest_sag", r.largest_sag, "length", "deepest the net went");
+  f.field("largest_sag_time", r.largest_sag_time, "time", "when");
+  f.list("bounces", r.bounces, "the bounces, each ended by a flight");
+  f.answer("bounce_count", static_cast<long>(r.bounces.size()), "1", "bounces");
+  f.answer("settle_time", r.settle_time, "time", "after it the marble stays within the settle band (null: not settled)");
+  f.field("settled", std::isfinite(r.settle_time), "", "the marble settled before the end");
+  f.field("final_marble_y", r.last.marble_y, "length", "the marble's centre at the end");
+  f.field("final_lowest_net_y", r.last.lowest_net_y, "length", "the lowest net point at the end");
+  f.answer("final_sag", -r.last.lowest_net_y, "length", "the sag at the end");
+  f.field("tail_swing", r.tail_swing, "length", "peak-to-peak marble height over the last 10 % of the run");
+  f.field("weight_free", s.weight_free, "force", "weight of the marble and the free net particles");
+  f.field("final_border_force_y", r.last.border_force[1], "force", "the border's vertical force at the end");
+  f.group("ledgers", [&](auto& g) {
+    g.field("max_momentum_residual", r.max_momentum_residual, "mass length/time",
+            "largest |P - P(0) - J_gravity - J_border - J_drag|");
+    g.field("momentum_scale", s.weight_free * r.run.time, "mass length/time", "weight x time, the scale of the impulses");
+    g.field("exact_quadrature", r.ledger_exact, "", "the integrator's force quadrature is replayed exactly");
+    g.field("initial_energy", r.first.energy_balance(), "energy", "the energy balance at t = 0");
+    g.field("max_energy_residual", r.max_energy_residual, "energy", "largest |balance - balance(0)|");
+    g.answer("max_energy_residual_relative", r.max_energy_residual / std::abs(r.first.energy_balance()), "1",
+             "the same over the initial energy");
+    g.field("final_energy", r.last.energies.total(), "energy", "E_k + E_gravity + E_spring at the end");
+    g.field("damping_loss", r.last.damping_loss, "energy", "dissipated by the damping and the drag");
+    g.field("contact_loss", r.last.contact_loss, "energy", "lost in inelastic contacts");
+    g.field("contact_discretisation_energy", r.last.contact_discretisation, "energy", "added by the discrete contact");
+  }, "the momentum and energy ledgers");
+  f.group("contact", [&](auto& g) {
+    g.field("impulses", r.impulses, "1", "contacts with an impulse");
+    g.field("max_step_fraction", r.max_step_fraction, "1", "largest (approach speed) dt / R of a contact");
+    g.field("max_sideways", r.max_sideways, "length", "largest sideways displacement of a net particle");
+  }, "the marble-net contact");
+  f.field("wall_seconds", r.wall_seconds, "s", "run time");
+  f.field("steps", r.run.steps, "1", "steps taken");
+  f.optional("static", s.rest, "the static equilibrium, against the end of the drop");
+}
+
+/// The time step's field table: the plan's, with the no-tunnelling limits.
+template <class F>
+void describe(F& f, const MarbleDropPlan& p) {
+  describe(f, p.step);
+  f.field("no_tunnelling_dt_limit", p.no_tunnelling_limit, "time", "dt at which the first impact closes 10 % of R per step");
+  f.field("no_tunnelling_dt_auto", p.no_tunnelling_auto, "time", "1 % of R per step, what --dt auto keeps to");
 }
 
 }  // namespace springs::experiments

@@ -9,12 +9,12 @@
 #include <springs/diagnostics.hpp>
 #include <springs/integrators/integrator.hpp>
 #include <springs/io/csv_writer.hpp>
+#include <springs/io/describe.hpp>
 #include <springs/scenes/sliding_object.hpp>
 #include <springs/simulation.hpp>
 #include <springs/time_step.hpp>
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
@@ -49,7 +49,9 @@ struct SlideSettings {
 /// springs, then plan_time_step. Throws std::invalid_argument for a refused step.
 template <class SlidingModel>
 TimeStepPlan plan_slide_time_step(const SlidingModel& model, const SlideSettings& s) {
-  return plan_time_step(s.integrator, scenes::sliding_object_stability(model), s.step);
+  TimeStepRequest request = s.step;
+  request.duration = s.t_end;
+  return plan_time_step(s.integrator, scenes::sliding_object_stability(model), request);
 }
 
 /// The same, building the object from its definition.
@@ -71,52 +73,21 @@ struct SlideSample {
   double angle = 0.0;          ///< pitch of the bottom edge in the plane of u and e_y, unwrapped [rad]
 };
 
-/// One CSV column: its header (name and unit) next to the value it writes from a Row.
-template <class Row>
-struct CsvColumn {
-  const char* header;
-  double (*value)(const Row&);
-};
-
-template <class Row>
-std::vector<std::string> csv_header(const std::vector<CsvColumn<Row>>& columns) {
-  std::vector<std::string> h;
-  for (const auto& c : columns) h.push_back(c.header);
-  return h;
-}
-
-template <int Dim>
-using SlideColumn = CsvColumn<SlideSample<Dim>>;
-
-template <int Dim>
-const std::vector<SlideColumn<Dim>>& slide_columns() {
-  using S = SlideSample<Dim>;
-  static const std::vector<SlideColumn<Dim>> columns = [] {
-    std::vector<SlideColumn<Dim>> c = {
-        {"t [time]", [](const S& s) { return s.t; }},
-        {"E_k [energy]", [](const S& s) { return s.energies.kinetic; }},
-        {"E_p [energy]", [](const S& s) { return s.energies.potential; }},
-        {"E_spring [energy]", [](const S& s) { return s.energies.spring; }},
-        {"E_tot [energy]", [](const S& s) { return s.energies.total(); }},
-        {"E_internal [energy]", [](const S& s) { return s.internal; }},
-        {"x_cm [length]", [](const S& s) { return s.x_cm[0]; }},
-        {"y_cm [length]", [](const S& s) { return s.x_cm[1]; }},
-    };
-    if constexpr (Dim == 3) c.push_back({"z_cm [length]", [](const S& s) { return s.x_cm[2]; }});
-    c.push_back({"vx_cm [length/time]", [](const S& s) { return s.v_cm[0]; }});
-    c.push_back({"vy_cm [length/time]", [](const S& s) { return s.v_cm[1]; }});
-    if constexpr (Dim == 3) c.push_back({"vz_cm [length/time]", [](const S& s) { return s.v_cm[2]; }});
-    c.push_back({"v_slide [length/time]", [](const S& s) { return s.v_slide; }});
-    c.push_back({"contacts [1]", [](const S& s) { return s.contacts; }});
-    c.push_back({"angle [rad]", [](const S& s) { return s.angle; }});
-    return c;
-  }();
-  return columns;
-}
-
-template <int Dim>
-std::vector<std::string> slide_csv_header() {
-  return csv_header(slide_columns<Dim>());
+/// The slide's CSV columns (springs/io/describe.hpp), one row per sample.
+template <class F, int Dim>
+void describe(F& f, const SlideSample<Dim>& s) {
+  f.field("t", s.t, "time", "time of the sample");
+  describe(f, s.energies);
+  f.field("E_internal", s.internal, "energy", "kinetic energy relative to the centre of mass (part of E_k)");
+  f.field("x_cm", s.x_cm[0], "length", "centre of mass, x");
+  f.field("y_cm", s.x_cm[1], "length", "centre of mass, y (height)");
+  if constexpr (Dim == 3) f.field("z_cm", s.x_cm[2], "length", "centre of mass, z");
+  f.field("vx_cm", s.v_cm[0], "length/time", "centre-of-mass velocity, x");
+  f.field("vy_cm", s.v_cm[1], "length/time", "centre-of-mass velocity, y");
+  if constexpr (Dim == 3) f.field("vz_cm", s.v_cm[2], "length/time", "centre-of-mass velocity, z");
+  f.field("v_slide", s.v_slide, "length/time", "centre-of-mass velocity along the direction of travel");
+  f.field("contacts", s.contacts, "1", "reflections off the floor so far");
+  f.field("angle", s.angle, "rad", "pitch of the bottom edge since t = 0, unwrapped");
 }
 
 /// One slide and what was measured.
@@ -125,7 +96,6 @@ struct SlideOutcome {
   TimeStepPlan step;
   RunResult run;
   std::optional<AdaptiveStatistics> adaptive;  ///< an adaptive integrator's steps; empty for fixed-step ones
-  double tolerance = 0.0;           ///< atol = rtol the adaptive integrator kept [1]; 0 without one
   std::string end = "t_end";        ///< left_surface, stopped, t_end or interrupted
   Vector<Dim> travel = Vector<Dim>::Zero();  ///< u, the unit direction of travel (sign of v0 times e)
   double first_contact_time = -1.0; ///< time of the first reflection; -1 if none [time]
@@ -140,6 +110,7 @@ struct SlideOutcome {
   double max_energy_drift = 0.0;    ///< max |E_tot(t) - E_tot(0)| over the samples [energy]
   double angle_final = 0.0;         ///< pitch of the bottom edge since t = 0, unwrapped [rad]
   double angle_max = 0.0;           ///< largest |pitch| reached [rad]; above pi/2 it tumbled
+  bool damped = false;              ///< the springs are damped (kd > 0): energy leaves the object
   double wall_seconds = 0.0;        ///< run time of the simulation and its analysis [s]
 
   bool tumbled() const { return angle_max > 0.5 * 3.14159265358979323846; }
@@ -158,9 +129,10 @@ struct NoSlideObserver {
 };
 
 /// Runs one slide with the planned step until the object leaves the floor, stops, or t_end;
-/// writes a CSV row (slide_columns) every sample_every steps of dt and at the end when `csv` is
-/// given; calls on_step(t, model) at every dt (frames). Samples v_slide at every dt for the
-/// phase split and the friction fit (buffers reserved up front, so the loop does not allocate).
+/// writes a CSV row (the columns of describe(SlideSample)) every sample_every steps of dt and at
+/// the end when `csv` is given; calls on_step(t, model) at every dt (frames). Samples v_slide at
+/// every dt for the phase split and the friction fit (buffers reserved up front, so the loop does
+/// not allocate).
 /// Throws SimulationError if the state stops being finite.
 template <int Dim, class Floor, class OnStep = NoSlideObserver>
 SlideOutcome<Dim> run_slide(const scenes::SlidingObjectDefinition& d, const SlideSettings& s, const TimeStepPlan& plan,
@@ -171,10 +143,10 @@ SlideOutcome<Dim> run_slide(const scenes::SlidingObjectDefinition& d, const Slid
   auto model = scenes::make_sliding_object<Dim, Floor>(d);
   const auto& floor = model.colliders.template get<Floor>();
   const long k = plan.substeps;
-  const long user_steps = std::max(1L, static_cast<long>(std::llround(s.t_end / plan.dt)));
+  const long user_steps = plan.steps;
   RunSettings rs;
   rs.dt = plan.dt_used;
-  rs.steps = user_steps * k;
+  rs.steps = plan.integrator_steps;
   rs.sample_every = k;
   rs.stability_limit = plan.limit;
   out.travel = scenes::slide_direction<Dim>(d.direction) * (d.v0 < 0.0 ? -1.0 : 1.0);
@@ -184,8 +156,6 @@ SlideOutcome<Dim> run_slide(const scenes::SlidingObjectDefinition& d, const Slid
   const std::size_t capacity = static_cast<std::size_t>(std::min(user_steps + 1, 1L << 24));
   t_series.reserve(capacity);
   v_series.reserve(capacity);
-  const auto& columns = slide_columns<Dim>();
-  std::array<double, 16> row{};
   // The object's pitch: the angle of its bottom edge (particle 0 to particle Nc-1, or to particle
   // Nc in a single column) in the plane of u and e_y, unwrapped from sample to sample.
   const Index edge_end = d.cols > 1 ? d.cols - 1 : (d.rows > 1 ? d.cols : 0);
@@ -235,8 +205,7 @@ SlideOutcome<Dim> run_slide(const scenes::SlidingObjectDefinition& d, const Slid
       sample.v_slide = vcm.dot(u);
       sample.contacts = static_cast<double>(floor.contacts);
       sample.angle = angle;
-      for (std::size_t c = 0; c < columns.size(); ++c) row[c] = columns[c].value(sample);
-      csv->row(row.data(), columns.size());
+      io::write_row(*csv, sample);
     }
     return state == scenes::SlideState::sliding;
   };
@@ -245,7 +214,6 @@ SlideOutcome<Dim> run_slide(const scenes::SlidingObjectDefinition& d, const Slid
     const RunResult r = run_synchronized(model, integrator, rs, observe);
     if constexpr (is_adaptive_v<decltype(integrator)>) {
       out.adaptive = integrator.statistics();
-      out.tolerance = integrator.relative_tolerance;
     }
     return r;
   });
@@ -255,6 +223,7 @@ SlideOutcome<Dim> run_slide(const scenes::SlidingObjectDefinition& d, const Slid
     out.end = scenes::slide_state_name(state);
   }
   out.contacts = floor.contacts;
+  out.damped = d.kd > 0.0;
   out.impulse = scenes::floor_impulse<Dim>(floor);
   out.mu_from_impulse = out.impulse[1] > 0.0 ? -out.impulse.dot(u) / out.impulse[1] : 0.0;
   const double t_fit = out.first_contact_time >= 0.0 ? out.first_contact_time + s.fit_skip : out.run.time + 1.0;
@@ -262,6 +231,86 @@ SlideOutcome<Dim> run_slide(const scenes::SlidingObjectDefinition& d, const Slid
   out.friction = analysis::estimate_friction(t_series, v_series, d.g, t_fit, out.phases.t_break);
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return out;
+}
+
+/// The slide's field table (springs/io/describe.hpp): the summary.json block of one slide.
+template <class F, int Dim>
+void describe(F& f, const SlideOutcome<Dim>& o) {
+  f.answer("end", o.end, "", "how the slide ended: left_surface, stopped, t_end or interrupted");
+  f.field("time_reached", o.run.time, "time", "simulated time at the end");
+  f.field("first_contact_time", o.first_contact_time, "time", "time of the first reflection (-1: none)");
+  f.field("direction_of_travel", o.travel, "1", "u, the unit direction of travel");
+  f.group("stability", o.step, "the time step and the stability limit it was checked against");
+  f.optional("adaptive", o.adaptive, "the adaptive integrator's steps (dopri5, tsit5 only)");
+  f.group("phases", o.phases, "the decelerating phase the fit covers, and a slow creep after it");
+  f.group("friction", o.friction, "the friction coefficient from the centre-of-mass velocity");
+  f.answer("mu_from_impulse", o.mu_from_impulse, "1",
+           "friction coefficient as tangential over normal impulse of the floor, -J.u / J_y");
+  f.field("contacts", o.contacts, "1", "reflections off the floor");
+  f.field("rotation_final", o.angle_final, "rad", "pitch of the bottom edge at the end, unwrapped");
+  f.field("rotation_max", o.angle_max, "rad", "largest |pitch| reached");
+  f.answer("tumbled", o.tumbled(), "", "the object turned over (|pitch| above pi/2)");
+  f.field("impulse", o.impulse, "mass length/time", "impulse the floor gave the object");
+  f.group("energy", [&](auto& g) {
+    const auto energies = [](const Energies& e, double internal, double translational) {
+      return [&e, internal, translational](auto& h) {
+        h.field("kinetic", e.kinetic, "energy", "kinetic energy");
+        h.field("translational_kinetic", translational, "energy", "1/2 M V_cm^2, the sliding part of it");
+        h.field("internal_kinetic", internal, "energy", "kinetic energy relative to the centre of mass");
+        h.field("potential", e.potential, "energy", "potential energy in gravity");
+        h.field("spring", e.spring, "energy", "spring energy");
+        h.field("total", e.total(), "energy", "E_k + E_p + E_spring");
+      };
+    };
+    g.group("initial", energies(o.initial, o.internal_initial, o.translational_initial), "at t = 0");
+    g.group("final", energies(o.final, o.internal_final, o.translational_final), "at the end");
+    g.field("max_total_drift", o.max_energy_drift, "energy", "largest |E_tot(t) - E_tot(0)| over the samples");
+    g.field("max_total_drift_relative_to_initial_kinetic",
+            o.max_energy_drift / (o.translational_initial > 0.0 ? o.translational_initial : 1.0), "1",
+            "max_total_drift over the initial sliding kinetic energy");
+    g.field("translational_kinetic_lost", o.translational_lost(), "energy", "sliding kinetic energy lost");
+    g.answer("heat_gained", o.internal_gained(), "energy",
+             "internal energy gained (kinetic relative to the centre of mass, plus spring): the heat of friction");
+    g.field("dissipated", o.dissipated(), "energy", "total energy lost: by the damping, or the integrator's error when kd = 0");
+    g.field("damped", o.damped, "", "the springs are damped (kd > 0)");
+  }, "the energy bookkeeping of the slide");
+  f.field("wall_seconds", o.wall_seconds, "s", "run time of the simulation and its analysis");
+}
+
+/// One part of an exercise that slides with settings of its own (exercise 4's parts a, b, c):
+/// the outcome with the values the part ran with.
+template <int Dim>
+struct SlidePart {
+  SlideOutcome<Dim> outcome;
+  scenes::SlidingObjectDefinition definition;
+  SlideSettings settings;
+};
+
+/// The part's field table: the slide's, then the part's settings.
+template <class F, int Dim>
+void describe(F& f, const SlidePart<Dim>& p) {
+  describe(f, p.outcome);
+  const auto& d = p.definition;
+  f.group("settings", [&](auto& g) {
+    g.field("rows", d.rows, "1", "Nr, particle rows");
+    g.field("cols", d.cols, "1", "Nc, particle columns");
+    g.field("mass", d.mass, "mass", "mass of each particle");
+    g.field("L", d.spacing, "length", "spring rest length along an axis");
+    g.field("ks", d.ks, "force/length", "spring constant");
+    g.field("kd", d.kd, "force time/length", "spring damping constant");
+    g.field("g", d.g, "length/time^2", "gravitational acceleration");
+    g.field("circles", d.surface.count, "1", "circles of the surface");
+    g.field("R", d.surface.radius, "length", "circle radius");
+    g.field("seed", std::to_string(d.surface.seed), "", "seed of the surface");
+    g.field("v0", d.v0, "length/time", "initial speed along the direction");
+    g.field("vy0", d.vy0, "length/time", "initial vy");
+    g.field("spin", d.spin, "1/time", "initial angular velocity");
+    g.field("drop_height", d.drop_height, "length", "start height above the resting position");
+    g.field("direction", d.direction, "deg", "slide direction");
+    g.field("layout", std::string(floor_layout_name(d.surface.layout)), "", "what the surface noise jitters");
+    g.field("dt", p.settings.step.dt, "time", "time step");
+    g.field("t_end", p.settings.t_end, "time", "longest simulated time");
+  }, "the values this part ran with (its own defaults, unless given)");
 }
 
 }  // namespace springs::experiments

@@ -13,6 +13,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -49,9 +52,30 @@ struct SweepResult {
   bool has_dependence = false;
   analysis::SlopeInterval dependence;
   long dependence_points = 0;
+  long surfaces = 0;                ///< random floors per speed
+  TimeStepPlan plan;                ///< the step every run used
   unsigned threads = 1;
   double wall_seconds = 0.0;
+  std::string answer;               ///< the answer to "is mu velocity dependent?" in words
 };
+
+/// The sweep's answer in words: the slope dmu/dv0 with its 95 % interval, and whether it
+/// excludes zero; or why the sweep cannot say.
+template <int Dim>
+std::string velocity_dependence_answer(const SweepResult<Dim>& r) {
+  std::ostringstream answer;
+  if (r.has_dependence) {
+    const auto& ci = r.dependence;
+    answer << (r.partial ? "Partial sweep: " : "") << "Fitting mu = a + b v0 over the " << r.dependence_points
+           << " finished runs gives b = dmu/dv0 = " << ci.slope << " per unit speed, 95 % confidence interval ["
+           << ci.low << ", " << ci.high << "]: the friction coefficient " << (ci.excludes_zero() ? "IS" : "is NOT")
+           << " significantly velocity dependent at the 95 % level.";
+  } else {
+    answer << "No conclusion on a velocity dependence: it needs at least two speeds with two finished runs each"
+           << (r.partial ? " (the sweep was interrupted)" : "") << ".";
+  }
+  return answer.str();
+}
 
 /// Does nothing after a run.
 struct NoSweepObserver {
@@ -68,6 +92,8 @@ SweepResult<Dim> run_slide_sweep(const scenes::SlidingObjectDefinition& base, co
                                  unsigned threads, AfterRun&& after_run = AfterRun{}) {
   const auto wall_start = std::chrono::steady_clock::now();
   SweepResult<Dim> r;
+  r.surfaces = surfaces;
+  r.plan = plan;
   r.threads = std::max(1U, threads);
   for (double v0 : speeds) {
     for (long k = 0; k < surfaces; ++k) {
@@ -130,8 +156,59 @@ SweepResult<Dim> run_slide_sweep(const scenes::SlidingObjectDefinition& base, co
     r.dependence = analysis::slope_interval_95(fit);
     r.dependence_points = fit.points;
   }
+  r.answer = velocity_dependence_answer(r);
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return r;
+}
+
+/// A sweep run's row of sweep.csv (springs/io/describe.hpp).
+template <class F, int Dim>
+void describe(F& f, const SweepRun<Dim>& r) {
+  f.field("v0", r.v0, "length/time", "initial speed");
+  f.field("seed", static_cast<double>(r.seed), "1", "seed of the floor");
+  f.field("mu", r.outcome.friction.mu, "1", "friction coefficient from the deceleration fit");
+  f.field("mu_error", r.outcome.friction.mu_error, "1", "its standard error");
+  f.field("r_squared", r.outcome.friction.fit.r_squared, "1", "coefficient of determination of the fit");
+  f.field("mu_from_impulse", r.outcome.mu_from_impulse, "1", "friction coefficient from the floor's impulse");
+  f.field("sliding_time", r.outcome.friction.t_end - r.outcome.friction.t_begin, "time", "duration of the fit");
+  f.field("creep_time", r.outcome.phases.creep_duration, "time", "duration of the creep after the deceleration");
+  f.field("trusted", r.outcome.friction.trusted ? 1.0 : 0.0, "1", "1 if the fit is trusted");
+}
+
+/// One speed of the sweep (springs/io/describe.hpp); no statistics (null) without a finished run.
+template <class F>
+void describe(F& f, const SweepGroup& g) {
+  const double none = std::numeric_limits<double>::quiet_NaN();
+  f.field("v0", g.v0, "length/time", "initial speed");
+  f.field("runs", g.runs, "1", "finished runs of this speed");
+  f.answer("mu_mean", g.runs > 0 ? g.mu_mean : none, g.runs > 0 ? g.mu_mean_error : none, "1",
+           "mean friction coefficient over the floors; its error is the standard error of the mean, mu_sd / sqrt(runs)");
+  f.field("mu_sd", g.runs > 0 ? g.mu_sd : none, "1", "sample standard deviation over the floors");
+}
+
+/// The sweep's field table (springs/io/describe.hpp).
+template <class F, int Dim>
+void describe(F& f, const SweepResult<Dim>& r) {
+  f.field("mode", "sweep", "", "a sweep over speeds and floors");
+  f.field("surfaces", r.surfaces, "1", "random floors per speed (seeds seed, seed+1, ...)");
+  f.field("threads", static_cast<long>(r.threads), "1", "worker threads");
+  f.field("wall_seconds", r.wall_seconds, "s", "run time of the sweep");
+  f.group("stability", r.plan, "the time step of every run");
+  f.field("planned_runs", static_cast<long>(r.runs.size()), "1", "runs planned (speeds x floors)");
+  f.field("finished_runs", r.finished, "1", "runs that finished");
+  f.field("partial", r.partial, "", "interrupted: some runs never ran or did not finish");
+  f.list("by_v0", r.groups, "per speed, over its finished runs");
+  f.group("velocity_dependence", [&r](auto& g) {
+    const auto when_fit = [&r](auto x) { return r.has_dependence ? std::optional<decltype(x)>(x) : std::nullopt; };
+    g.field("slope_dmu_dv0", when_fit(r.dependence.slope), "time/length", "b of the fit mu = a + b v0");
+    g.field("ci95", r.has_dependence ? std::vector<double>{r.dependence.low, r.dependence.high} : std::vector<double>{},
+            "time/length", "its 95 % confidence interval (empty without a fit)");
+    g.field("points", when_fit(r.dependence_points), "1", "finished runs in the fit");
+    g.field("significant", when_fit(r.dependence.excludes_zero()), "", "the interval excludes zero");
+    g.answer("answer", r.answer, "", "the answer in words");
+  }, "is mu velocity dependent? a straight-line fit of mu against v0");
+  f.field("failed_runs", r.failed, "1", "runs that blew up");
+  f.field("untrusted_fits", r.untrusted, "1", "finished runs whose friction fit is not trusted");
 }
 
 }  // namespace springs::experiments

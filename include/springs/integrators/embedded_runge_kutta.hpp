@@ -29,7 +29,22 @@ struct AdaptiveStatistics {
   double smallest_step = std::numeric_limits<double>::infinity();  ///< [time]
   double largest_step = 0.0;                                        ///< [time]
   double largest_contact_step = 0.0;  ///< longest accepted step that ended in a contact [time]
+  double tolerance = 0.0;      ///< rtol (= atol, as set_tolerance sets them) the steps were controlled to [1]
 };
+
+/// The adaptive run's field table (springs/io/describe.hpp).
+template <class F>
+void describe(F& f, const AdaptiveStatistics& s) {
+  f.field("tolerance", s.tolerance, "1", "atol = rtol of the error control");
+  f.field("accepted_steps", s.accepted, "1", "accepted steps");
+  f.field("rejected_steps", s.rejected, "1", "steps rejected by the error test");
+  f.field("contact_rejected_steps", s.contact_rejected, "1", "steps rejected because a contact happened inside them");
+  f.field("contact_steps", s.contact_steps, "1", "accepted steps that ended in a contact");
+  f.field("stiffness_limited_steps", s.stiffness_limited, "1", "steps shortened to stay inside the stability region");
+  f.field("force_evaluations", s.force_evaluations, "1", "force evaluations");
+  f.field("smallest_step", s.accepted > 0 ? s.smallest_step : 0.0, "time", "shortest accepted step");
+  f.field("largest_step", s.largest_step, "time", "longest accepted step");
+}
 
 /// A Tableau (dormand_prince.hpp, tsitouras.hpp) gives name, fixed_step_name, order,
 /// embedded_order, stages, stability_radius, the Butcher arrays c, a, b (a's last row = b),
@@ -100,7 +115,12 @@ class EmbeddedRungeKutta {
   long max_steps_per_output = 100000; ///< internal steps tried per output interval before giving up
   PIStepController controller;
 
-  const AdaptiveStatistics& statistics() const { return stats_; }
+  /// The run's statistics, with the tolerance they were controlled to.
+  AdaptiveStatistics statistics() const {
+    AdaptiveStatistics s = stats_;
+    s.tolerance = relative_tolerance;
+    return s;
+  }
 
   template <class M>
   void start(M& model, double dt) {

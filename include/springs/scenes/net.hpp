@@ -105,4 +105,23 @@ inline Net make_net(const NetDefinition& d) {
   return net;
 }
 
+/// The net's field table (springs/io/describe.hpp).
+template <class F>
+void describe(F& f, const NetDefinition& d) {
+  f.field("n", d.n, "1", "particles along each side");
+  f.field("spacing", d.spacing, "length", "distance between neighbouring net particles as built");
+  f.field("particle_mass", d.particle_mass, "mass", "mass of each net particle");
+  f.field("ks", d.ks, "force/length", "spring constant");
+  f.field("kd", d.kd, "force time/length", "spring damping constant");
+  f.field("drag", d.drag, "mass/time", "air drag on every free particle");
+  f.field("pretension", d.pretension, "1", "rest length = (1 - pretension) x built length");
+  f.field("g", d.g, "length/time^2", "gravitational acceleration");
+  f.field("marble_mass", d.marble_mass, "mass", "M, mass of the marble");
+  f.field("marble_radius", d.marble_radius, "length", "R, radius of the marble");
+  f.field("drop_height", d.drop_height, "length", "height of the marble's lowest point above the net");
+  f.field("offset_x", d.offset_x, "length", "marble's x offset from the net centre");
+  f.field("offset_z", d.offset_z, "length", "marble's z offset from the net centre");
+  f.field("restitution", d.restitution, "1", "e of each marble-particle contact");
+}
+
 }  // namespace springs::scenes

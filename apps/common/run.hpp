@@ -1,0 +1,254 @@
+#pragma once
+/// \file run.hpp
+/// Run: the one skeleton every app's run goes through. It owns the output folder, the summary,
+/// the CSV files and the frame recorders of the run, and ends the run in one place: on success
+/// (results, status, the console's answer block, the files written), on a blow-up (the files
+/// closed whole, the failure recorded, the summary written, exit 3) and on a signal (status
+/// "interrupted", what finished kept).
+///
+/// The summary's layout, the same for every app: the head (app, version, parameters and their
+/// sources), the entries the app records (the time step, the scene's settings), the status
+/// (with the steps and time reached for a single run, or the error of a failed one), the
+/// results, and the files of the run. OUT/schema.json describes every file: the CSV columns
+/// and the summary's result fields, each with its unit and meaning, from the same field tables.
+
+#include "app.hpp"
+#include "json.hpp"
+#include "parameters.hpp"
+#include "results.hpp"
+
+#include <springs/interrupt.hpp>
+#include <springs/io/csv_writer.hpp>
+#include <springs/io/describe.hpp>
+#include <springs/io/output_file.hpp>
+#include <springs/simulation.hpp>
+#include <springs/simulation_error.hpp>
+
+#include <deque>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace springs::app {
+
+class Run {
+ public:
+  /// Creates the output folder (every input was validated before this) and clears an earlier
+  /// run's files from it (make_output_dir).
+  Run(const std::string& app_name, const Parameters& params, const std::string& out_dir)
+      : app_(app_name), folder_(make_output_dir(out_dir)), summary_(summary_head(app_name, params)) {}
+
+  Run(const Run&) = delete;
+  Run& operator=(const Run&) = delete;
+
+  const std::filesystem::path& folder() const { return folder_; }
+
+  /// Opens OUT/file for rows of Row, its header from Row's field table; the file is listed in
+  /// the summary and its columns in the schema. The writer lives as long as the Run.
+  template <class Row>
+  io::CsvWriter& table(const std::string& file, const Row& prototype = Row{}) {
+    files_.emplace_back();
+    File& f = files_.back();
+    f.name = file;
+    f.columns = csv_schema(prototype);
+    io::open_table(f.csv, (folder_ / file).string(), prototype);
+    return f.csv;
+  }
+
+  /// Records a top-level summary entry (the time step, the scene's settings) from a described
+  /// value; its fields go into the schema too.
+  template <class T>
+  void record(const std::string& key, const T& value) {
+    extras_.emplace_back(key, to_json(value));
+    extras_schema_[key] = schema_of(value);
+  }
+
+  /// The results of a single-part run.
+  template <class R>
+  void results(const R& r) {
+    results_ = to_json(r);
+    results_schema_ = schema_of(r);
+    answers_ = answer_lines(r);
+  }
+
+  /// The results of one part of a run (results.<part>), in the order the parts ran.
+  template <class R>
+  void part(const std::string& name, const R& r) {
+    results_[name] = to_json(r);
+    results_schema_.push_back(
+        Json{{"name", name}, {"kind", "group"}, {"description", "part " + name}, {"fields", schema_of(r)}});
+    for (const auto& line : answer_lines(r, name + ".")) answers_.push_back(line);
+  }
+
+  /// Frames of the run, drawn by `recorder` (any of the apps' recorders: finish(run_seconds)
+  /// returns the timings, recorded as the summary's "frames", or frames.<part> for one part of
+  /// a run); returns the recorder, or null without one (no --frames).
+  template <class Recorder>
+  Recorder* frames(std::unique_ptr<Recorder> recorder, const std::string& part = "") {
+    if (!recorder) return nullptr;
+    Recorder* r = recorder.get();
+    auto owner = std::shared_ptr<Recorder>(std::move(recorder));
+    recorders_.push_back({part, [owner](double seconds) { return owner->finish(seconds); }, false});
+    return r;
+  }
+  /// Waits for the recorders that are still drawing and records their timings.
+  void finish_frames(double run_seconds) {
+    for (auto& r : recorders_) {
+      if (r.done) continue;
+      r.done = true;
+      if (r.part.empty()) {
+        frames_ = r.finish(run_seconds);
+      } else {
+        frames_[r.part] = r.finish(run_seconds);
+      }
+    }
+  }
+
+  /// Runs `body` (part `part` of the run, if it has parts); if the simulation blows up
+  /// (SimulationError), every file is closed whole, the failure (message, step, time, part) is
+  /// recorded and the summary written before the error goes on to run_main (exit 3). A signal
+  /// that stops a part (Interrupted) writes the summary with status "interrupted" and what
+  /// finished before it goes on (exit 128 + signal).
+  template <class Body>
+  decltype(auto) guard(Body&& body, const std::string& part = "") {
+    try {
+      return body();
+    } catch (const SimulationError& e) {
+      close_files_quietly();
+      finish_frames(0.0);
+      status_ = Json::object();
+      status_["status"] = "failed";
+      status_["error"] = e.what();
+      status_["failed_at_step"] = e.step();
+      status_["failed_at_time"] = e.time();
+      if (!part.empty()) status_["failed_part"] = part;
+      write_schema();
+      write_summary();
+      throw;
+    } catch (const Interrupted&) {
+      close_files();
+      finish_frames(0.0);
+      set_status(RunStatus::interrupted);
+      write_schema();
+      write_summary();
+      throw;
+    }
+  }
+
+  /// The status of a run made of parts, or of a sweep.
+  void set_status(RunStatus status) { set_status(status, nullptr); }
+  /// The status of a single run: how it ended, the steps taken and the time reached.
+  void set_status(const RunResult& r) { set_status(r.status, &r); }
+
+  /// Ends a run that reached its end: closes every file (a failed write throws and the summary
+  /// is not written), waits for the frames, writes schema.json and summary.json, and prints the
+  /// answers, the status and the files written. Returns the exit code.
+  int finish(double run_seconds = 0.0) {
+    close_files();
+    finish_frames(run_seconds);
+    if (status_.empty()) set_status(RunStatus::completed);
+    write_schema();
+    write_summary();
+    std::cout << "answers:\n";
+    for (const auto& line : answers_) std::cout << line << "\n";
+    std::cout << "status: " << status_["status"].get<std::string>() << "\n";
+    std::cout << "wrote";
+    for (const auto& f : files_) std::cout << " " << (folder_ / f.name).string();
+    std::cout << " " << (folder_ / "schema.json").string() << " " << (folder_ / "summary.json").string() << "\n";
+    return interrupted_ ? exit_interrupted : exit_ok;
+  }
+
+ private:
+  struct File {
+    std::string name;
+    Json columns;
+    io::CsvWriter csv;
+  };
+  struct Frames {
+    std::string part;
+    std::function<Json(double)> finish;
+    bool done;
+  };
+
+  void set_status(RunStatus status, const RunResult* r) {
+    status_ = Json::object();
+    status_["status"] = run_status_name(status);
+    if (r) {
+      status_["steps_taken"] = r->steps;
+      status_["time_reached"] = r->time;
+    }
+    interrupted_ = status == RunStatus::interrupted;
+    if (interrupted_) status_["signal"] = interrupt_signal();
+  }
+
+  void close_files() {
+    for (auto& f : files_) f.csv.close();
+  }
+  void close_files_quietly() {
+    for (auto& f : files_) {
+      try {
+        f.csv.close();
+      } catch (const std::exception& e) {
+        std::cerr << e.what() << "\n";
+        ++io::lost_write_count();
+      }
+    }
+  }
+
+  Json files_json() const {
+    Json a = Json::array();
+    for (const auto& f : files_) {
+      Json j = Json::object();
+      j["file"] = f.name;
+      j["rows"] = static_cast<long>(f.csv.row_count());
+      a.push_back(std::move(j));
+    }
+    return a;
+  }
+
+  void write_summary() {
+    Json s = summary_;
+    for (const auto& [key, value] : extras_) s[key] = value;
+    for (auto& [key, value] : status_.items()) s[key] = value;
+    if (!results_.is_null()) s["results"] = results_;
+    if (!frames_.empty()) s["frames"] = frames_;
+    s["files"] = files_json();
+    save_summary(folder_, s);
+  }
+
+  void write_schema() const {
+    Json schema = Json::object();
+    schema["app"] = app_;
+    Json files = Json::array();
+    for (const auto& f : files_) {
+      Json j = Json::object();
+      j["file"] = f.name;
+      j["columns"] = f.columns;
+      files.push_back(std::move(j));
+    }
+    schema["files"] = std::move(files);
+    schema["summary"] = extras_schema_;
+    schema["results"] = results_schema_;
+    io::write_file_atomically((folder_ / "schema.json").string(), json_text(schema));
+  }
+
+  std::string app_;
+  std::filesystem::path folder_;
+  Json summary_;
+  std::vector<std::pair<std::string, Json>> extras_;
+  Json extras_schema_ = Json::object();
+  Json status_ = Json::object();
+  Json results_;
+  Json results_schema_ = Json::array();
+  Json frames_ = Json::object();
+  std::vector<std::string> answers_;
+  std::deque<File> files_;  // a deque: the writers handed out stay where they are
+  std::vector<Frames> recorders_;
+  bool interrupted_ = false;
+};
+
+}  // namespace springs::app
