@@ -1,6 +1,8 @@
 // No heap allocation inside the step loop: every integrator steps the ex3 scene (springs,
 // gravity, circle collisions) and the ex1 scene (random force, drag) with operator new counted.
+#include <springs/experiments/slide.hpp>
 #include <springs/integrators/integrator.hpp>
+#include <springs/io/describe.hpp>
 #include <springs/scenes/sliding_object.hpp>
 #include <springs/scenes/three_particles.hpp>
 #include <springs/simulation.hpp>
@@ -8,6 +10,7 @@
 #include <catch2/catch.hpp>
 
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <new>
 #include <vector>
@@ -103,6 +106,26 @@ TEST_CASE("The run loop with a sampling observer does not allocate per step", "[
   });
   CHECK(during == 0);
   CHECK(energy != 0.0);
+}
+
+// The rows of a time series are written from inside the step loop: the row visitor fills a
+// buffer on the stack and the writer formats into its reserved buffer.
+TEST_CASE("Writing described CSV rows does not allocate per row", "[allocation]") {
+  const std::string path = "test_allocation_rows.csv";
+  io::CsvWriter csv;
+  experiments::SlideSample<3> sample;
+  io::open_table(csv, path, sample);
+  allocations = 0;
+  counting = true;
+  for (int k = 0; k < 1000; ++k) {
+    sample.t = 1e-3 * k;
+    io::write_row(csv, sample);
+  }
+  counting = false;
+  csv.close();
+  std::remove(path.c_str());
+  CHECK(csv.row_count() == 1000);
+  CHECK(allocations.load() == 0);
 }
 
 #endif  // !__SANITIZE_ADDRESS__
