@@ -1,3 +1,5 @@
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
 # tools/plot.py end to end on short runs of the apps; exits 77 (skipped) when /usr/bin/python3
 # has no matplotlib or numpy.
 get_filename_component(springs_plot_py ${CMAKE_CURRENT_SOURCE_DIR}/../../tools/plot.py ABSOLUTE)
@@ -31,3 +33,12 @@ rm -rf \"$2\"; \"$1\" --target-error 0.05 --sweep-speeds 10,100 --out \"$2\" >/d
 for f in a_kinetic_energy a_pressure b_temperature b_sweep; do test -s \"$2/plots/bonus3_$f.png\"; done"
                  ${springs_plot_py} $<TARGET_FILE:bonus3_gas> ${CMAKE_CURRENT_BINARY_DIR}/plot_bonus3)
 set_tests_properties(tools.plot_bonus3 PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# ---- tools/compare_runs.py: two runs of the same build give the same bytes ----
+# Every app's default run (and the sweeps) twice, every CSV and every summary value compared:
+# the runs are reproducible, and the tool that checks a change against the outputs before it works.
+get_filename_component(springs_compare_runs_py ${CMAKE_CURRENT_SOURCE_DIR}/../../tools/compare_runs.py ABSOLUTE)
+add_test(NAME tools.compare_runs_reproducible
+         COMMAND ${Python3_EXECUTABLE} ${springs_compare_runs_py} ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/compare_runs)
+set_tests_properties(tools.compare_runs_reproducible PROPERTIES TIMEOUT 300)
