@@ -42,3 +42,8 @@ add_test(NAME tools.compare_runs_reproducible
          COMMAND ${Python3_EXECUTABLE} ${springs_compare_runs_py} ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}
                  --work ${CMAKE_CURRENT_BINARY_DIR}/compare_runs)
 set_tests_properties(tools.compare_runs_reproducible PROPERTIES TIMEOUT 300)
+
+# ---- docs/apps.md: its tables of outputs are those the apps' schemas give today ----
+get_filename_component(springs_output_docs_py ${CMAKE_CURRENT_SOURCE_DIR}/../../tools/output_docs.py ABSOLUTE)
+add_test(NAME docs.outputs_current COMMAND ${Python3_EXECUTABLE} ${springs_output_docs_py} ${CMAKE_BINARY_DIR} --check)
+set_tests_properties(docs.outputs_current PROPERTIES TIMEOUT 300)
