@@ -1,4 +1,4 @@
-// The fused leap-frog step (SpringForce::fused_leapfrog_step, chosen by LeapFrog::step for
+// The fused leap-frog step (detail::fused_leapfrog_step, chosen by LeapFrog::step for
 // springs + gravity without colliders or with per-particle ones) against the same step taken pass
 // by pass (kick, drift, contacts, f = 0, springs, gravity): the same arithmetic in the same order,
 // so the same bits, on 2D and 3D lattices with uniform and non-uniform springs, fixed particles,

@@ -111,7 +111,7 @@ struct CircleSurface {
 
   /// The contact of particle i alone: reads and changes only its x and v (and the counters), so
   /// a fused step may run it per particle, in index order, right after that particle's drift
-  /// (SpringForce::fused_leapfrog_step) with the same result as apply().
+  /// (detail::fused_leapfrog_step) with the same result as apply().
   template <int Dim>
   void apply_particle(ParticleSystem<Dim>& s, Index i) {
     if (s.x(i, 1) >= top() || s.is_fixed(i)) return;  // above every circle: no contact possible

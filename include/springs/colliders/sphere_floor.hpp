@@ -120,7 +120,7 @@ struct SphereFloor {
 
   /// The contact of particle i alone: reads and changes only its x and v (and the counters), so
   /// a fused step may run it per particle, in index order, right after that particle's drift
-  /// (SpringForce::fused_leapfrog_step) with the same result as apply().
+  /// (detail::fused_leapfrog_step) with the same result as apply().
   void apply_particle(ParticleSystem<3>& s, Index i) {
     if (s.x(i, 1) >= top() || s.is_fixed(i)) return;  // above every sphere: no contact possible
     near_floor(s, i);

@@ -263,7 +263,7 @@ struct SpringDiagonals {
   /// end before lo are skipped unread, so a thread reads x and v only in
   /// [lo - max_delta - 1, hi + max_delta].
   ///
-  /// Hooks for a step fused with this pass (SpringForce::fused_leapfrog_step): before(c0, c1)
+  /// Hooks for a step fused with this pass (detail::fused_leapfrog_step): before(c0, c1)
   /// runs before the springs of chunk [c0, c1) of [lo, hi) (which read and write rows up to
   /// c1 + max_delta), after(c0, c1) once the rows of the chunk have all their terms.
   template <int Dim, class Pack = SpringPack, class Before = NoHook, class After = NoHook>
