@@ -17,7 +17,9 @@
 #include <sstream>
 
 using namespace springs;
+using namespace springs::analysis;
 using namespace springs::experiments;
+using namespace springs::scenes;
 using springs::io::CsvWriter;
 using springs::app::Json;
 

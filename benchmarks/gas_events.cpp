@@ -33,7 +33,9 @@
 // Units: a box of side 1, k T = m = 1 (unit thermal speed); the cost does not depend on units.
 
 #include <springs/event_driven/hard_sphere_gas.hpp>
-#include <springs/experiments/gas.hpp>
+#include <springs/analysis/hard_spheres.hpp>
+#include <springs/analysis/statistics.hpp>
+#include <springs/scenes/gas_box.hpp>
 
 #include <algorithm>
 #include <array>
@@ -91,15 +93,15 @@ double mean_free_path(double n, double sigma, double eta) {
 
 /// N unit-mass spheres in the unit cube at packing fraction eta of the centre box (k T = 1).
 HardSphereGas<3> make_gas(long n, double eta) {
-  experiments::GasDefinition g;
+  scenes::GasDefinition g;
   g.particles = n;
   g.mass = 1.0;
-  g.temperature = 1.0 / experiments::boltzmann;
+  g.temperature = 1.0 / analysis::boltzmann;
   g.radius = 0.0;
   for (int k = 0; k < 100; ++k) {  // n v(r) = eta (1 - 2r)^3, a contracting fixed point
-    g.radius = std::cbrt(eta * std::pow(1.0 - 2.0 * g.radius, 3) / (static_cast<double>(n) * experiments::sphere_volume<3>(1.0)));
+    g.radius = std::cbrt(eta * std::pow(1.0 - 2.0 * g.radius, 3) / (static_cast<double>(n) * analysis::sphere_volume<3>(1.0)));
   }
-  return HardSphereGas<3>(experiments::initial_state<3>(g, 1.0 - 2.0 * g.radius), g.radius, Box<3>::cube(1.0));
+  return HardSphereGas<3>(scenes::initial_state<3>(g, 1.0 - 2.0 * g.radius), g.radius, Box<3>::cube(1.0));
 }
 
 /// The baseline: one time step of a hard-sphere gas in the unit cube without events. Cells of
@@ -193,7 +195,7 @@ void compare_time_stepping(const std::string& path) {
     before = impulse;
   }
   const double ed_seconds = (cpu_seconds() - t0);
-  const auto p_ed = experiments::mean_and_error(blocks);
+  const auto p_ed = analysis::mean_and_error(blocks);
   std::ofstream csv(path);
   csv << "method,dt_over_crossing_time,steps,pressure,pressure_error,relative_bias,cpu_seconds\n";
   csv << "event-driven,0,0," << p_ed.mean << "," << p_ed.error << ",0," << ed_seconds << "\n";

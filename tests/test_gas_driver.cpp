@@ -1,7 +1,8 @@
 // The event-driven hard-sphere driver over many events: conservation, no overlaps, exact event
 // order against a brute-force search, determinism.
+#include <springs/analysis/hard_spheres.hpp>
 #include <springs/event_driven/hard_sphere_gas.hpp>
-#include <springs/experiments/gas.hpp>
+#include <springs/scenes/gas_box.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -20,17 +21,17 @@ namespace {
 /// initial_state (k T = m = 1 here: unit thermal speed).
 template <int Dim>
 HardSphereGas<Dim> gas_at(long n, double eta, std::uint64_t seed) {
-  experiments::GasDefinition g;
+  scenes::GasDefinition g;
   g.particles = n;
   g.mass = 1.0;
-  g.temperature = 1.0 / experiments::boltzmann;
+  g.temperature = 1.0 / analysis::boltzmann;
   // Solve n v_sphere(r) = eta (1 - 2r)^Dim by fixed-point iteration (contracting for these eta).
   g.radius = 0.0;
   for (int k = 0; k < 100; ++k) {
-    g.radius = std::pow(eta * std::pow(1.0 - 2.0 * g.radius, Dim) / (static_cast<double>(n) * experiments::sphere_volume<Dim>(1.0)), 1.0 / Dim);
+    g.radius = std::pow(eta * std::pow(1.0 - 2.0 * g.radius, Dim) / (static_cast<double>(n) * analysis::sphere_volume<Dim>(1.0)), 1.0 / Dim);
   }
   g.seed = seed;
-  return HardSphereGas<Dim>(experiments::initial_state<Dim>(g, 1.0 - 2.0 * g.radius), g.radius,
+  return HardSphereGas<Dim>(scenes::initial_state<Dim>(g, 1.0 - 2.0 * g.radius), g.radius,
                             Box<Dim>::cube(1.0));
 }
 

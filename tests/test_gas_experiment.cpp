@@ -6,7 +6,9 @@
 #include <cmath>
 
 using namespace springs;
+using namespace springs::analysis;
 using namespace springs::experiments;
+using namespace springs::scenes;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 

@@ -31,6 +31,8 @@
 #include <springs/analysis/oscillation.hpp>
 #include <springs/analysis/rotating_spring.hpp>
 #include <springs/analysis/friction.hpp>
+#include <springs/analysis/hard_spheres.hpp>
+#include <springs/analysis/statistics.hpp>
 #include <springs/analysis/static_equilibrium.hpp>
 #include <springs/scenes/two_body.hpp>
 #include <springs/scenes/three_particles.hpp>
@@ -42,6 +44,7 @@
 #include <springs/event_driven/event_queue.hpp>
 #include <springs/event_driven/permutation.hpp>
 #include <springs/event_driven/hard_sphere_gas.hpp>
+#include <springs/scenes/gas_box.hpp>
 #include <springs/experiments/gas.hpp>
 #include <springs/scenes/net.hpp>
 #include <springs/experiments/marble_drop.hpp>

@@ -6,257 +6,25 @@
 /// (b) compression from 64 times the volume of (a) to that volume at a constant wall speed, the
 ///     temperature against the box side.
 /// Apps and tests both run these. SI units throughout: m, s, kg, J, K, Pa.
-///
-/// Volumes. Walls reflect a sphere's surface, so the centres reach a box of side L_c = L - 2 r,
-/// with L the side between the walls. The ideal gas is a gas of centres, so every formula here
-/// uses the centre volume V = L_c^Dim and the centre-box wall area A = L_c^(Dim-1); the
-/// definition's pressure and temperature fix V = N k T / P, and L = V^(1/Dim) + 2 r.
+/// Volumes and areas are those of the box the centres reach (scenes/gas_box.hpp): V = L_c^Dim,
+/// A = L_c^(Dim-1), L_c = L - 2 r.
 
+#include <springs/analysis/hard_spheres.hpp>
+#include <springs/analysis/statistics.hpp>
 #include <springs/event_driven/hard_sphere_gas.hpp>
 #include <springs/interrupt.hpp>
-#include <springs/particle_system.hpp>
-#include <springs/random.hpp>
+#include <springs/scenes/gas_box.hpp>
 #include <springs/simulation.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
-#include <numeric>
 #include <sstream>
 #include <stdexcept>
-#include <string>
 #include <vector>
 
 namespace springs::experiments {
-
-inline constexpr double boltzmann = 1.380649e-23;  ///< k [J/K] (exact in the 2019 SI)
-inline constexpr double pi = 3.14159265358979323846;
-
-/// How the initial velocities are drawn.
-enum class VelocityReading {
-  maxwell_boltzmann,  ///< each component N(0, kT/m): the temperature T
-  text                ///< the text's f(v) = c exp(-m v^2 / 3kT) taken literally: N(0, 3kT/2m), temperature 1.5 T
-};
-
-/// The gas: the exercise's air at 293 K and 1 atm by default.
-struct GasDefinition {
-  long particles = 50;           ///< N
-  double radius = 4e-10;         ///< sphere radius r [m]
-  double mass = 4.8e-26;         ///< molecule mass m [kg] (29 u, between N2 28 u and O2 32 u)
-  double temperature = 293.0;    ///< T [K]
-  double pressure = 101325.0;    ///< P [Pa] (1 atm); with T it sets the number density N/V = P/(kT)
-  VelocityReading velocities = VelocityReading::maxwell_boltzmann;
-  bool exact_temperature = false;  ///< rescale the drawn velocities to E_k = (Dim/2) N k T exactly
-  std::uint64_t seed = 1;          ///< seed of the positions and velocities
-};
-
-// ---- Theory ----------------------------------------------------------------------------------
-
-/// Volume of one sphere in Dim dimensions (area of a disc in 2D) [m^Dim].
-template <int Dim>
-double sphere_volume(double r) {
-  return Dim == 3 ? 4.0 / 3.0 * pi * r * r * r : pi * r * r;
-}
-
-/// The centre volume V = N k T / P that the definition's pressure and temperature ask for [m^Dim].
-template <int Dim>
-double centre_volume(const GasDefinition& g) {
-  return static_cast<double>(g.particles) * boltzmann * g.temperature / g.pressure;
-}
-template <int Dim>
-double centre_side(const GasDefinition& g) {
-  return std::pow(centre_volume<Dim>(g), 1.0 / Dim);
-}
-
-/// Packing fraction eta = N v_sphere / V.
-template <int Dim>
-double packing_fraction(long n, double radius, double volume) {
-  return static_cast<double>(n) * sphere_volume<Dim>(radius) / volume;
-}
-
-/// Second virial coefficient of hard spheres of diameter sigma, B2 = 2 pi sigma^3 / 3
-/// (hard discs: pi sigma^2 / 2) [m^Dim]: P V / (N k T) = 1 + B2 N / V + ...
-template <int Dim>
-double second_virial(double sigma) {
-  return Dim == 3 ? 2.0 / 3.0 * pi * sigma * sigma * sigma : 0.5 * pi * sigma * sigma;
-}
-
-/// Compressibility Z = P V / (N k T) of hard spheres by Carnahan-Starling,
-/// Z = (1 + eta + eta^2 - eta^3) / (1 - eta)^3 (hard discs: Henderson, (1 + eta^2/8) / (1 - eta)^2).
-template <int Dim>
-double compressibility(double eta) {
-  if (Dim == 3) return (1.0 + eta + eta * eta - eta * eta * eta) / std::pow(1.0 - eta, 3);
-  return (1.0 + eta * eta / 8.0) / ((1.0 - eta) * (1.0 - eta));
-}
-
-/// Z of N hard spheres in a closed cube of centre side L_c at low density, the walls included:
-/// the pair term of the configuration integral counts only partners inside the box, which cuts
-/// each wall's layer of depth sigma out of the excluded volume; -dF/dV then gives
-///   Z = 1 + B2 (N - 1) / V (1 - c sigma / L_c) + B3 (N / V)^2,
-/// c = 3/2 (3D, cube) or 8/pi (2D, square), B3 = 5/8 B2^2 (3D) or (4/3 - sqrt(3)/pi) B2^2 (2D).
-/// Edges and corners (order (sigma/L_c)^2) are left out.
-template <int Dim>
-double finite_box_compressibility(long n, double sigma, double centre_side) {
-  const double v = std::pow(centre_side, Dim);
-  const double b2 = second_virial<Dim>(sigma);
-  const double c = Dim == 3 ? 1.5 : 8.0 / pi;
-  const double b3 = (Dim == 3 ? 5.0 / 8.0 : 4.0 / 3.0 - std::sqrt(3.0) / pi) * b2 * b2;
-  const double density = static_cast<double>(n) / v;
-  return 1.0 + b2 * static_cast<double>(n - 1) / v * (1.0 - c * sigma / centre_side) + b3 * density * density;
-}
-
-/// Pair-contact value of the radial distribution function that goes with it,
-/// chi = (1 - eta/2) / (1 - eta)^3 (discs: (1 - 7 eta/16) / (1 - eta)^2).
-template <int Dim>
-double contact_value(double eta) {
-  if (Dim == 3) return (1.0 - 0.5 * eta) / std::pow(1.0 - eta, 3);
-  return (1.0 - 7.0 / 16.0 * eta) / ((1.0 - eta) * (1.0 - eta));
-}
-
-/// Enskog's mean time between pair collisions of one sphere, 1 / Gamma, with
-/// Gamma = 4 n sigma^2 sqrt(pi k T / m) chi (3D; 2D: 2 n sigma sqrt(pi k T / m) chi) [s].
-template <int Dim>
-double mean_free_time(double density, double sigma, double temperature, double mass, double eta) {
-  const double speed = std::sqrt(pi * boltzmann * temperature / mass);
-  const double gamma = (Dim == 3 ? 4.0 * sigma * sigma : 2.0 * sigma) * density * speed * contact_value<Dim>(eta);
-  return 1.0 / gamma;
-}
-
-/// T_final / T_0 along the reversible adiabat of a hard-sphere gas from centre volume v0 to v1:
-/// dE = -P dV with E = (Dim/2) N k T and P = N k T Z(eta) / V gives
-///   d ln T / d ln V = -(2/Dim) Z(eta(V)),
-/// integrated by Simpson's rule in ln V (Z = 1 gives the ideal T V^(2/Dim) = const).
-template <int Dim>
-double adiabat_temperature_ratio(long n, double radius, double v0, double v1, bool ideal = false) {
-  if (ideal) return std::pow(v0 / v1, 2.0 / Dim);
-  const int steps = 512;  // even; the integrand is smooth in ln V, Simpson's error ~ h^4
-  const double a = std::log(v0), b = std::log(v1), h = (b - a) / steps;
-  double sum = 0.0;
-  for (int k = 0; k <= steps; ++k) {
-    const double z = compressibility<Dim>(packing_fraction<Dim>(n, radius, std::exp(a + k * h)));
-    sum += (k == 0 || k == steps ? 1.0 : (k % 2 ? 4.0 : 2.0)) * z;
-  }
-  return std::exp(-(2.0 / Dim) * sum * h / 3.0);
-}
-
-// ---- Initial state ---------------------------------------------------------------------------
-
-/// Spheres per axis of the placement lattice: the smallest n with n^Dim >= N.
-template <int Dim>
-long lattice_per_axis(long particles) {
-  long k = 1;
-  while (std::pow(static_cast<double>(k), Dim) < static_cast<double>(particles)) ++k;
-  return k;
-}
-
-/// The highest packing fraction initial_state can place N spheres at: a centre side of
-/// n sigma, n = lattice_per_axis(N).
-template <int Dim>
-double placement_limit(long particles) {
-  const double n = static_cast<double>(lattice_per_axis<Dim>(particles));
-  return static_cast<double>(particles) * sphere_volume<Dim>(0.5) / std::pow(n, Dim);
-}
-
-/// Checks a definition (before any output): positive N, r, m, T, P, and a packing fraction the
-/// spheres can be placed at in a centre box of side `centre_side_used`. Throws
-/// std::invalid_argument with one line naming the value and the allowed range.
-template <int Dim>
-void validate(const GasDefinition& g, double centre_side_used) {
-  auto positive = [](double x, const char* name, const char* unit) {
-    if (!(x > 0.0) || !std::isfinite(x)) {
-      std::ostringstream m;
-      m << name << " = " << x << " " << unit << " is not allowed (allowed: (0, inf))";
-      throw std::invalid_argument(m.str());
-    }
-  };
-  if (g.particles < 1) throw std::invalid_argument("particles = " + std::to_string(g.particles) + " is not allowed (allowed: [1, inf))");
-  positive(g.radius, "radius", "m");
-  positive(g.mass, "mass", "kg");
-  positive(g.temperature, "temperature", "K");
-  positive(g.pressure, "pressure", "Pa");
-  const double eta = packing_fraction<Dim>(g.particles, g.radius, std::pow(centre_side_used, Dim));
-  const double limit = placement_limit<Dim>(g.particles);
-  if (!(eta <= limit)) {
-    std::ostringstream m;
-    m << "packing fraction " << eta << " (N = " << g.particles << ", r = " << g.radius << " m in a centre box of side "
-      << centre_side_used << " m) is too high to place the spheres: at most " << limit << " for this N (a lattice of "
-      << lattice_per_axis<Dim>(g.particles) << "^" << Dim << " sites one diameter apart); lower the pressure or the radius";
-    throw std::invalid_argument(m.str());
-  }
-}
-
-/// N spheres at random without overlap in the centre box [-s/2, s/2]^Dim, and their velocities.
-/// Positions: N of the n^Dim sites of a cubic lattice of spacing a = s/n, chosen at random, each
-/// displaced uniformly by up to (a - 2r)/2 per axis, so centres stay 2r apart (for the
-/// exercise's air, a - 2r is 75 % of a). Velocities: N(0, kT/m) per component (or the
-/// text's reading), the centre-of-mass drift removed, optionally rescaled to T exactly.
-template <int Dim>
-ParticleSystem<Dim> initial_state(const GasDefinition& g, double s) {
-  validate<Dim>(g, s);
-  Random rng(g.seed);
-  const long n_axis = lattice_per_axis<Dim>(g.particles);
-  const long sites = static_cast<long>(std::llround(std::pow(static_cast<double>(n_axis), Dim)));
-  std::vector<long> order(static_cast<std::size_t>(sites));
-  std::iota(order.begin(), order.end(), 0L);
-  for (long k = sites - 1; k > 0; --k) {  // Fisher-Yates with the platform-independent uniform()
-    const long j = std::min(k, static_cast<long>(rng.uniform() * static_cast<double>(k + 1)));
-    std::swap(order[static_cast<std::size_t>(k)], order[static_cast<std::size_t>(j)]);
-  }
-  const double a = s / static_cast<double>(n_axis);
-  const double play = std::max(0.0, 0.5 * (a - 2.0 * g.radius));
-  ParticleSystem<Dim> sys(g.particles, g.mass);
-  for (long i = 0; i < g.particles; ++i) {
-    long site = order[static_cast<std::size_t>(i)];
-    for (int d = 0; d < Dim; ++d) {
-      const long c = site % n_axis;
-      site /= n_axis;
-      sys.x(i, d) = -0.5 * s + (static_cast<double>(c) + 0.5) * a + play * (2.0 * rng.uniform() - 1.0);
-    }
-  }
-  const double variance = (g.velocities == VelocityReading::text ? 1.5 : 1.0) * boltzmann * g.temperature / g.mass;
-  const double sd = std::sqrt(variance);
-  for (long i = 0; i < g.particles; ++i) {
-    for (int d = 0; d < Dim; ++d) sys.v(i, d) = sd * rng.normal();
-  }
-  if (g.particles > 1) sys.v.rowwise() -= sys.centre_of_mass_velocity();
-  if (g.exact_temperature) {
-    const double ek = 0.5 * g.mass * sys.v.squaredNorm();
-    const double target = 0.5 * Dim * static_cast<double>(g.particles) * boltzmann * g.temperature;
-    if (ek > 0.0) sys.v *= std::sqrt(target / ek);
-  }
-  return sys;
-}
-
-/// Temperature from the kinetic energy, T = 2 E_k / (Dim N k) [K].
-template <int Dim>
-double temperature_of(double kinetic_energy, long n) {
-  return 2.0 * kinetic_energy / (Dim * static_cast<double>(n) * boltzmann);
-}
-
-/// Mean and standard error of the mean of independent samples.
-struct MeanError {
-  double mean = 0.0;
-  double error = 0.0;
-};
-inline MeanError mean_and_error(const std::vector<double>& x) {
-  MeanError r;
-  const auto n = static_cast<double>(x.size());
-  if (x.empty()) return r;
-  r.mean = std::accumulate(x.begin(), x.end(), 0.0) / n;
-  if (x.size() < 2) return r;
-  double ss = 0.0;
-  for (double v : x) ss += (v - r.mean) * (v - r.mean);
-  r.error = std::sqrt(ss / (n - 1.0) / n);
-  return r;
-}
-
-/// Block means of pairs of blocks (blocks twice as long), to check that blocks are independent.
-inline std::vector<double> merge_pairs(const std::vector<double>& x) {
-  std::vector<double> out;
-  for (std::size_t k = 0; k + 1 < x.size(); k += 2) out.push_back(0.5 * (x[k] + x[k + 1]));
-  return out;
-}
 
 /// Draws frames at simulation times t = 0, interval, 2 interval, ...: the experiments advance the
 /// gas to each frame time (free flight) and call `draw`. interval 0 = no frames.
@@ -322,7 +90,7 @@ struct GasLawResult {
   double block_duration = 0.0;           ///< [s]
   long blocks = 0;
   double time = 0.0;                     ///< simulated [s]
-  MeanError pressure_wall, pressure_virial;  ///< [Pa]
+  analysis::MeanError pressure_wall, pressure_virial;  ///< [Pa]
   double pressure_wall_error_double_blocks = 0.0;  ///< the standard error from blocks twice as long [Pa]
   double pressure_ideal = 0.0;           ///< N k T / V [Pa]
   double pressure_ideal_box_volume = 0.0;///< N k T / L^Dim, the wall-to-wall volume [Pa]
@@ -338,22 +106,23 @@ struct GasLawResult {
 /// Part (a): the gas at rest in its box, the pressure measured in blocks until its relative
 /// standard error is at most the target. `on_block` sees every block (CSV rows).
 template <int Dim>
-GasLawResult run_gas_law(const GasDefinition& g, const GasLawSettings& s,
+GasLawResult run_gas_law(const scenes::GasDefinition& g, const GasLawSettings& s,
                          const std::function<void(const GasLawBlock&)>& on_block = {}, const GasFrames<Dim>& frames = {}) {
   GasLawResult r;
-  r.centre_side = centre_side<Dim>(g);
+  r.centre_side = scenes::centre_side<Dim>(g);
   r.box_side = r.centre_side + 2.0 * g.radius;
   r.volume = std::pow(r.centre_side, Dim);
-  r.packing_fraction = packing_fraction<Dim>(g.particles, g.radius, r.volume);
-  event_driven::HardSphereGas<Dim> gas(initial_state<Dim>(g, r.centre_side), g.radius, event_driven::Box<Dim>::cube(r.box_side));
+  r.packing_fraction = analysis::packing_fraction<Dim>(g.particles, g.radius, r.volume);
+  event_driven::HardSphereGas<Dim> gas(scenes::initial_state<Dim>(g, r.centre_side), g.radius,
+                                       event_driven::Box<Dim>::cube(r.box_side));
   const double n = static_cast<double>(g.particles);
   r.kinetic_energy_initial = gas.kinetic_energy();
-  r.temperature = temperature_of<Dim>(r.kinetic_energy_initial, g.particles);
+  r.temperature = analysis::temperature_of<Dim>(r.kinetic_energy_initial, g.particles);
   // Block length: the wall impulse forgets its past within a few box-crossing (and free-flight)
   // times, so blocks of 50 crossing times are nearly independent; merge_pairs checks it.
-  r.block_duration = s.block_crossings * r.centre_side / std::sqrt(boltzmann * r.temperature / g.mass);
+  r.block_duration = s.block_crossings * r.centre_side / std::sqrt(analysis::boltzmann * r.temperature / g.mass);
   const double area = 2.0 * Dim * std::pow(r.centre_side, Dim - 1);  // all walls of the centre box
-  const double nkt = n * boltzmann * r.temperature;
+  const double nkt = n * analysis::boltzmann * r.temperature;
   std::vector<double> p_wall, p_virial;
   double impulse_before = 0.0, virial_before = 0.0, next_frame = 0.0;
   std::int64_t pairs_before = 0, walls_before = 0;
@@ -385,23 +154,25 @@ GasLawResult run_gas_law(const GasDefinition& g, const GasLawSettings& s,
         std::max(r.kinetic_energy_max_relative_change, std::abs(block.kinetic_energy / r.kinetic_energy_initial - 1.0));
     if (on_block) on_block(block);
     r.blocks = b + 1;
-    r.pressure_wall = mean_and_error(p_wall);
+    r.pressure_wall = analysis::mean_and_error(p_wall);
     if (r.blocks >= s.min_blocks && r.pressure_wall.error <= s.target_error * r.pressure_wall.mean) break;
   }
   r.time = gas.time();
-  r.pressure_wall = mean_and_error(p_wall);
-  r.pressure_virial = mean_and_error(p_virial);
-  r.pressure_wall_error_double_blocks = mean_and_error(merge_pairs(p_wall)).error;
+  r.pressure_wall = analysis::mean_and_error(p_wall);
+  r.pressure_virial = analysis::mean_and_error(p_virial);
+  r.pressure_wall_error_double_blocks = analysis::mean_and_error(analysis::merge_pairs(p_wall)).error;
   r.pressure_ideal = nkt / r.volume;
   r.pressure_ideal_box_volume = nkt / std::pow(r.box_side, Dim);
-  r.pressure_second_virial = r.pressure_ideal * (1.0 + second_virial<Dim>(2.0 * g.radius) * n / r.volume);
-  r.pressure_carnahan_starling = r.pressure_ideal * compressibility<Dim>(r.packing_fraction);
-  r.pressure_finite_box = r.pressure_ideal * finite_box_compressibility<Dim>(g.particles, 2.0 * g.radius, r.centre_side);
+  r.pressure_second_virial = r.pressure_ideal * (1.0 + analysis::second_virial<Dim>(2.0 * g.radius) * n / r.volume);
+  r.pressure_carnahan_starling = r.pressure_ideal * analysis::compressibility<Dim>(r.packing_fraction);
+  r.pressure_finite_box =
+      r.pressure_ideal * analysis::finite_box_compressibility<Dim>(g.particles, 2.0 * g.radius, r.centre_side);
   r.pair_collisions = gas.tally().pair_collisions;
   r.wall_collisions = gas.tally().wall_collisions;
   r.events = gas.tally().events();
   r.mean_free_time = r.pair_collisions > 0 ? n * r.time / (2.0 * static_cast<double>(r.pair_collisions)) : 0.0;
-  r.mean_free_time_enskog = mean_free_time<Dim>(n / r.volume, 2.0 * g.radius, r.temperature, g.mass, r.packing_fraction);
+  r.mean_free_time_enskog =
+      analysis::mean_free_time<Dim>(n / r.volume, 2.0 * g.radius, r.temperature, g.mass, r.packing_fraction);
   return r;
 }
 
@@ -444,7 +215,7 @@ struct CompressionResult {
 /// Part (b): start in a cube of volume_factor times part (a)'s centre volume at the temperature
 /// of the definition, move all six (2 Dim) walls inward at u until the centre volume is part (a)'s.
 template <int Dim>
-CompressionResult run_compression(const GasDefinition& g, const CompressionSettings& s,
+CompressionResult run_compression(const scenes::GasDefinition& g, const CompressionSettings& s,
                                   const std::function<void(const CompressionSample&)>& on_sample = {},
                                   const GasFrames<Dim>& frames = {}) {
   if (!(s.volume_factor >= 1.0) || !(s.wall_speed > 0.0) || s.samples < 1) {
@@ -452,17 +223,17 @@ CompressionResult run_compression(const GasDefinition& g, const CompressionSetti
   }
   CompressionResult r;
   r.wall_speed = s.wall_speed;
-  r.centre_side_final = centre_side<Dim>(g);
-  validate<Dim>(g, r.centre_side_final);  // the spheres must fit at the end
+  r.centre_side_final = scenes::centre_side<Dim>(g);
+  scenes::validate<Dim>(g, r.centre_side_final);  // the spheres must fit at the end
   r.centre_side_initial = r.centre_side_final * std::pow(s.volume_factor, 1.0 / Dim);
   r.box_side_initial = r.centre_side_initial + 2.0 * g.radius;
   r.box_side_final = r.centre_side_final + 2.0 * g.radius;
   r.duration = (r.centre_side_initial - r.centre_side_final) / (2.0 * s.wall_speed);
   const auto box = event_driven::Box<Dim>::shrinking_cube(r.box_side_initial, s.wall_speed);
-  event_driven::HardSphereGas<Dim> gas(initial_state<Dim>(g, r.centre_side_initial), g.radius, box);
+  event_driven::HardSphereGas<Dim> gas(scenes::initial_state<Dim>(g, r.centre_side_initial), g.radius, box);
   const double e0 = gas.kinetic_energy();
-  r.temperature_initial = temperature_of<Dim>(e0, g.particles);
-  r.thermal_speed = std::sqrt(boltzmann * r.temperature_initial / g.mass);
+  r.temperature_initial = analysis::temperature_of<Dim>(e0, g.particles);
+  r.thermal_speed = std::sqrt(analysis::boltzmann * r.temperature_initial / g.mass);
   const double v0 = std::pow(r.centre_side_initial, Dim);
   double next_frame = 0.0;
   auto sample = [&](double t) {
@@ -471,10 +242,12 @@ CompressionResult run_compression(const GasDefinition& g, const CompressionSetti
     c.box_side = box.side(0, t);
     c.centre_side = c.box_side - 2.0 * g.radius;
     c.kinetic_energy = gas.kinetic_energy();
-    c.temperature = temperature_of<Dim>(c.kinetic_energy, g.particles);
+    c.temperature = analysis::temperature_of<Dim>(c.kinetic_energy, g.particles);
     const double v = std::pow(c.centre_side, Dim);
-    c.temperature_adiabat_ideal = r.temperature_initial * adiabat_temperature_ratio<Dim>(g.particles, g.radius, v0, v, true);
-    c.temperature_adiabat_hard_spheres = r.temperature_initial * adiabat_temperature_ratio<Dim>(g.particles, g.radius, v0, v);
+    c.temperature_adiabat_ideal =
+        r.temperature_initial * analysis::adiabat_temperature_ratio<Dim>(g.particles, g.radius, v0, v, true);
+    c.temperature_adiabat_hard_spheres =
+        r.temperature_initial * analysis::adiabat_temperature_ratio<Dim>(g.particles, g.radius, v0, v);
     c.wall_work = 0.0;
     for (double w : gas.tally().wall_work) c.wall_work += w;
     if (on_sample) on_sample(c);
@@ -495,8 +268,8 @@ CompressionResult run_compression(const GasDefinition& g, const CompressionSetti
   r.temperature_final = last.temperature;
   r.ratio = r.temperature_final / r.temperature_initial;
   const double v1 = std::pow(last.centre_side, Dim);
-  r.ratio_adiabat_ideal = adiabat_temperature_ratio<Dim>(g.particles, g.radius, v0, v1, true);
-  r.ratio_adiabat_hard_spheres = adiabat_temperature_ratio<Dim>(g.particles, g.radius, v0, v1);
+  r.ratio_adiabat_ideal = analysis::adiabat_temperature_ratio<Dim>(g.particles, g.radius, v0, v1, true);
+  r.ratio_adiabat_hard_spheres = analysis::adiabat_temperature_ratio<Dim>(g.particles, g.radius, v0, v1);
   r.ratio_adiabat_box_volume = std::pow(r.box_side_initial / last.box_side, 2.0);
   r.wall_work = last.wall_work;
   r.energy_balance_error = std::abs(last.kinetic_energy - e0 - r.wall_work) / last.kinetic_energy;
