@@ -1,5 +1,6 @@
 // Exercises 3 and 4: lattice, circle surface, diagnostics, friction fit and the sliding scene.
 #include <springs/analysis/friction.hpp>
+#include <springs/analysis/statistics.hpp>
 #include <springs/colliders/circle_surface.hpp>
 #include <springs/diagnostics.hpp>
 #include <springs/experiments/slide.hpp>

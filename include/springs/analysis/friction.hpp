@@ -1,8 +1,9 @@
 #pragma once
 /// \file friction.hpp
-/// The friction coefficient from the centre-of-mass velocity (exercise 3e), and the straight-line
-/// least-squares fit with its uncertainties that it and the velocity sweep rest on.
+/// The friction coefficient from the centre-of-mass velocity (exercise 3e), by the straight-line
+/// fit of statistics.hpp, and the split of the sliding phase into deceleration and creep.
 
+#include <springs/analysis/statistics.hpp>
 #include <springs/io/format.hpp>
 
 #include <algorithm>
@@ -13,99 +14,6 @@
 #include <vector>
 
 namespace springs::analysis {
-
-/// y = intercept + slope x fitted by ordinary least squares.
-struct LinearFit {
-  long points = 0;               ///< samples used; the other fields are 0 with fewer than 3
-  double intercept = 0.0;        ///< [unit of y]
-  double slope = 0.0;            ///< [unit of y / unit of x]
-  double intercept_error = 0.0;  ///< standard error of the intercept, independent residuals
-  double slope_error = 0.0;      ///< standard error of the slope, independent residuals
-  double residual_sd = 0.0;      ///< s = sqrt(SSR/(n-2)) [unit of y]
-  double r_squared = 0.0;        ///< 1 - SSR/SST [1]; 1 when y is constant and fitted exactly
-  double lag1_autocorrelation = 0.0;  ///< rho_1 of consecutive residuals [1]
-  /// The slope error for residuals correlated from one sample to the next (AR(1) model):
-  /// slope_error sqrt((1 + rho_1)/(1 - rho_1)) for rho_1 > 0, else slope_error. Closely spaced
-  /// samples of a vibrating object are far from independent, so this is the honest error.
-  double slope_error_correlated = 0.0;
-};
-
-/// Least squares on n points:
-///   slope = Sxy/Sxx,  intercept = ybar - slope xbar,  s^2 = SSR/(n-2),
-///   se(slope) = s/sqrt(Sxx),  se(intercept) = s sqrt(1/n + xbar^2/Sxx),  R^2 = 1 - SSR/Syy,
-/// with Sxx = sum (x - xbar)^2, Sxy = sum (x - xbar)(y - ybar), Syy = sum (y - ybar)^2.
-inline LinearFit fit_line(const double* x, const double* y, std::size_t n) {
-  LinearFit f;
-  if (n < 3) return f;
-  double xbar = 0.0, ybar = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    xbar += x[i];
-    ybar += y[i];
-  }
-  xbar /= static_cast<double>(n);
-  ybar /= static_cast<double>(n);
-  double sxx = 0.0, sxy = 0.0, syy = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double dx = x[i] - xbar, dy = y[i] - ybar;
-    sxx += dx * dx;
-    sxy += dx * dy;
-    syy += dy * dy;
-  }
-  if (!(sxx > 0.0)) return f;  // all x equal: no slope
-  f.points = static_cast<long>(n);
-  f.slope = sxy / sxx;
-  f.intercept = ybar - f.slope * xbar;
-  double ssr = 0.0, lag = 0.0, previous = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double e = y[i] - f.intercept - f.slope * x[i];
-    ssr += e * e;
-    if (i > 0) lag += e * previous;
-    previous = e;
-  }
-  const double s2 = ssr / static_cast<double>(n - 2);
-  f.residual_sd = std::sqrt(s2);
-  f.slope_error = std::sqrt(s2 / sxx);
-  f.intercept_error = std::sqrt(s2 * (1.0 / static_cast<double>(n) + xbar * xbar / sxx));
-  f.r_squared = syy > 0.0 ? 1.0 - ssr / syy : 1.0;
-  f.lag1_autocorrelation = ssr > 0.0 ? lag / ssr : 0.0;
-  const double rho = std::min(f.lag1_autocorrelation, 0.999);  // cap: rho -> 1 means no information
-  f.slope_error_correlated = rho > 0.0 ? f.slope_error * std::sqrt((1.0 + rho) / (1.0 - rho)) : f.slope_error;
-  return f;
-}
-
-inline LinearFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
-  return fit_line(x.data(), y.data(), std::min(x.size(), y.size()));
-}
-
-/// The 97.5 % quantile of Student's t distribution with `dof` degrees of freedom, so that
-/// estimate +- t se is a 95 % confidence interval. Tabulated for dof <= 30; above, the
-/// Cornish-Fisher expansion in 1/dof around z = 1.959964 (error < 1e-4 at dof = 31).
-/// Written here rather than taken from Boost.Math (which the apps and benchmarks have) because
-/// the library's headers depend on Eigen alone; three decimals are what a 95 % interval needs.
-inline double student_t_975(long dof) {
-  static const double table[30] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
-                                   2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
-                                   2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
-  if (dof < 1) return 0.0;
-  if (dof <= 30) return table[dof - 1];
-  const double z = 1.959964, n = static_cast<double>(dof);
-  const double z3 = z * z * z, z5 = z3 * z * z, z7 = z5 * z * z;
-  return z + (z3 + z) / (4 * n) + (5 * z5 + 16 * z3 + 3 * z) / (96 * n * n) +
-         (3 * z7 + 19 * z5 + 17 * z3 - 15 * z) / (384 * n * n * n);
-}
-
-/// A slope with its 95 % confidence interval: slope +- t_{0.975, n-2} se(slope).
-struct SlopeInterval {
-  double slope = 0.0;
-  double low = 0.0;
-  double high = 0.0;
-  bool excludes_zero() const { return low > 0.0 || high < 0.0; }
-};
-
-inline SlopeInterval slope_interval_95(const LinearFit& f) {
-  const double half = student_t_975(f.points - 2) * f.slope_error;
-  return {f.slope, f.slope - half, f.slope + half};
-}
 
 /// When a friction fit is trusted.
 struct FrictionCriteria {

@@ -5,6 +5,7 @@
 /// An interrupted sweep (Ctrl-C) counts only the runs that finished and is marked partial.
 
 #include <springs/analysis/friction.hpp>
+#include <springs/analysis/statistics.hpp>
 #include <springs/experiments/slide.hpp>
 #include <springs/interrupt.hpp>
 
