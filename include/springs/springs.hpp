@@ -47,6 +47,7 @@
 #include <springs/scenes/gas_box.hpp>
 #include <springs/experiments/gas.hpp>
 #include <springs/scenes/net.hpp>
+#include <springs/scenes/marble_net.hpp>
 #include <springs/experiments/marble_drop.hpp>
 #include <springs/experiments/slide.hpp>
 #include <springs/experiments/slide_sweep.hpp>

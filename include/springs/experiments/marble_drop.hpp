@@ -4,15 +4,13 @@
 /// and energy ledgers, the bounces, the largest sag and the time to settle.
 
 #include <springs/analysis/static_equilibrium.hpp>
-#include <springs/colliders/collider_set.hpp>
 #include <springs/colliders/marble_contact.hpp>
 #include <springs/energies.hpp>
-#include <springs/forces/force_set.hpp>
 #include <springs/forces/gravity.hpp>
 #include <springs/forces/linear_drag.hpp>
 #include <springs/forces/spring_force.hpp>
 #include <springs/integrators/integrator.hpp>
-#include <springs/model.hpp>
+#include <springs/scenes/marble_net.hpp>
 #include <springs/scenes/net.hpp>
 #include <springs/simulation.hpp>
 
@@ -25,8 +23,6 @@
 #include <vector>
 
 namespace springs::experiments {
-
-using MarbleNetModel = Model<3, ForceSet<SpringForce, Gravity, LinearDrag>, ColliderSet<MarbleContact>>;
 
 /// How a drop is run. The step-size fractions are the guard against tunnelling (see
 /// tunnelling_time_step and MarbleDrop).
@@ -173,31 +169,9 @@ inline analysis::StaticEquilibrium static_rest(const scenes::NetDefinition& d) {
   return analysis::solve_static_equilibrium(net.system, net.springs, net.marble, d.marble_radius, st);
 }
 
-/// A built drop: the model with the marble's contact, and the net's layout.
-struct MarbleDropScene {
-  MarbleNetModel model;
-  scenes::Net net;
-  std::vector<Index> fixed;  ///< indices of the fixed border particles
-};
-
-inline MarbleDropScene make_marble_drop(const scenes::NetDefinition& d, const MarbleDropSettings& settings) {
-  MarbleDropScene sc;
-  sc.net = scenes::make_net(d);
-  MarbleContact contact;
-  contact.marble = sc.net.marble;
-  contact.radius = d.marble_radius;
-  contact.restitution = d.restitution;
-  contact.grid = sc.net.grid;
-  contact.margin = settings.margin > 0.0 ? settings.margin : 3.0 * d.spacing;
-  SpringForce springs;
-  springs.springs = sc.net.springs;
-  sc.model.system = sc.net.system;
-  sc.model.forces = ForceSet<SpringForce, Gravity, LinearDrag>(springs, Gravity{d.g}, LinearDrag{d.drag});
-  sc.model.colliders = ColliderSet<MarbleContact>(contact);
-  for (Index p = 0; p < sc.net.net_size(); ++p) {
-    if (sc.model.system.is_fixed(p)) sc.fixed.push_back(p);
-  }
-  return sc;
+/// The drop's scene (scenes/marble_net.hpp), with the contact's lookup margin of `settings`.
+inline scenes::MarbleNetScene make_marble_drop(const scenes::NetDefinition& d, const MarbleDropSettings& settings) {
+  return scenes::make_marble_net(d, settings.margin);
 }
 
 /// Runs the drop with integrator I. The run observes every step (the ledgers need each step's
@@ -230,7 +204,7 @@ inline MarbleDropScene make_marble_drop(const scenes::NetDefinition& d, const Ma
 /// that moved sideways further than the lookup margin (the contact could miss it); the marble's
 /// centre below every net particle near its axis (it went through the net).
 template <class I, class OnSample>
-MarbleDropResult run_marble_drop(MarbleDropScene& sc, I& integrator, const MarbleDropSettings& settings,
+MarbleDropResult run_marble_drop(scenes::MarbleNetScene& sc, I& integrator, const MarbleDropSettings& settings,
                                  OnSample&& on_sample) {
   auto& model = sc.model;
   auto& s = model.system;
