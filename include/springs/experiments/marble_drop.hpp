@@ -19,7 +19,6 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
-#include <type_traits>
 #include <vector>
 
 namespace springs::experiments {
@@ -124,10 +123,11 @@ inline void dissipative_forces(const Matrix3& x, const Matrix3& v, const Particl
   }
 }
 
-/// The velocity of one particle at the instant of x (leap-frog keeps v half a step back).
+/// The velocity of one particle at the instant of x (an integrator with velocity_at_half_steps,
+/// leap-frog, keeps v half a step back).
 template <class I>
 Vector3 synchronized_velocity_of(const ParticleSystem<3>& s, Index i, double dt) {
-  if constexpr (std::is_same_v<I, LeapFrog>) {
+  if constexpr (I::velocity_at_half_steps) {
     return s.v.row(i) + (0.5 * dt * s.inverse_mass[i]) * s.f.row(i);
   } else {
     return s.v.row(i);
@@ -184,7 +184,8 @@ inline scenes::MarbleNetScene make_marble_drop(const scenes::NetDefinition& d, c
 /// fixed particles J_c (MarbleContact::fixed_impulse),
 ///   P(t) - P(0) = J_gravity + J_border + J_drag,
 ///   J_gravity = -M_free g t e_y,  J_border = Q[B] + J_c,  J_drag = Q[-c sum_free v],
-/// where Q is the integrator's own quadrature of the force over the steps: the trapezoid
+/// where Q is the integrator's own quadrature of the force over the steps, as it states it
+/// (I::force_quadrature, integrators/force_quadrature.hpp): the trapezoid
 /// dt (B^0/2 + B^1 + ... + B^n/2) for leapfrog (with synchronised velocities) and verlet, the
 /// left sum dt (B^0 + ... + B^{n-1}) for euler and symplectic-euler. For these the books close
 /// to round-off (ledger_exact; verlet only without drag, since its force sees the predictor V*,
@@ -215,12 +216,13 @@ MarbleDropResult run_marble_drop(scenes::MarbleNetScene& sc, I& integrator, cons
   const NetGrid grid = sc.net.grid;
   const Index marble = sc.net.marble;
   const double radius = contact.radius;
-  const bool trapezoid = !(std::is_same_v<I, ExplicitEuler> || std::is_same_v<I, SymplecticEuler>);
+  constexpr ForceQuadrature quadrature = I::force_quadrature;
+  const bool trapezoid = quadrature != ForceQuadrature::left_sum;
 
   MarbleDropResult result;
-  result.ledger_exact = std::is_same_v<I, LeapFrog> || std::is_same_v<I, ExplicitEuler> ||
-                        std::is_same_v<I, SymplecticEuler> ||
-                        (std::is_same_v<I, VelocityVerlet> && model.forces.get<LinearDrag>().coefficient == 0.0);
+  result.ledger_exact = quadrature == ForceQuadrature::left_sum || quadrature == ForceQuadrature::trapezoid ||
+                        (quadrature == ForceQuadrature::trapezoid_predicted &&
+                         model.forces.get<LinearDrag>().coefficient == 0.0);
   double free_mass = 0.0;
   for (Index p = 0; p < s.size(); ++p) {
     if (!s.is_fixed(p)) free_mass += s.mass[p];

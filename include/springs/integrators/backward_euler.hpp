@@ -5,6 +5,7 @@
 
 #include <springs/forces/force_jacobian.hpp>
 #include <springs/integrators/detail/scratch.hpp>
+#include <springs/integrators/force_quadrature.hpp>
 #include <springs/particle_system.hpp>
 
 #include <algorithm>
@@ -42,6 +43,8 @@ struct BackwardEuler {
   static constexpr int order = 1;
   static constexpr bool symplectic = false;
   static constexpr bool unconditionally_stable = true;
+  static constexpr ForceQuadrature force_quadrature = ForceQuadrature::stages;
+  static constexpr bool velocity_at_half_steps = false;
 
   double newton_tolerance = 1e-8;   ///< relative residual or update at which Newton stops [1]
   int max_newton_iterations = 20;   ///< Newton steps per time step at most

@@ -3,6 +3,7 @@
 /// SymmetricComposition<Coefficients>: a symmetric kick-drift-kick splitting (a symplectic
 /// Runge-Kutta-Nystrom method) given by its coefficient table.
 
+#include <springs/integrators/force_quadrature.hpp>
 #include <springs/particle_system.hpp>
 
 #include <array>
@@ -34,6 +35,8 @@ struct SymmetricComposition {
   static constexpr int order = Coefficients::order;
   static constexpr bool symplectic = true;
   static constexpr bool unconditionally_stable = false;
+  static constexpr ForceQuadrature force_quadrature = ForceQuadrature::stages;
+  static constexpr bool velocity_at_half_steps = false;
   static constexpr std::size_t kicks = Coefficients::kick.size();
   static_assert(Coefficients::drift.size() + 1 == kicks, "a BAB splitting has one drift fewer than kicks");
 

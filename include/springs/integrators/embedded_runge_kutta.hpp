@@ -5,6 +5,7 @@
 
 #include <springs/colliders/collider_set.hpp>
 #include <springs/integrators/detail/scratch.hpp>
+#include <springs/integrators/force_quadrature.hpp>
 #include <springs/integrators/step_controller.hpp>
 #include <springs/particle_system.hpp>
 #include <springs/simulation.hpp>
@@ -90,6 +91,8 @@ class EmbeddedRungeKutta {
   static constexpr int order = Tableau::order;
   static constexpr bool symplectic = false;
   static constexpr bool unconditionally_stable = false;
+  static constexpr ForceQuadrature force_quadrature = ForceQuadrature::stages;
+  static constexpr bool velocity_at_half_steps = false;
   static constexpr bool adaptive = Adaptive;
 
   double absolute_tolerance = 1e-6;  ///< atol of the error norm [length, length/time]

@@ -2,6 +2,7 @@
 /// \file explicit_euler.hpp
 /// Euler's explicit method for the equations of motion, Eqs. (14)-(15), for comparison.
 
+#include <springs/integrators/force_quadrature.hpp>
 #include <springs/particle_system.hpp>
 
 namespace springs {
@@ -19,6 +20,8 @@ struct ExplicitEuler {
   static constexpr int order = 1;
   static constexpr bool symplectic = false;
   static constexpr bool unconditionally_stable = false;
+  static constexpr ForceQuadrature force_quadrature = ForceQuadrature::left_sum;
+  static constexpr bool velocity_at_half_steps = false;
 
   template <class M>
   void start(M& model, double) {

@@ -2,6 +2,7 @@
 /// \file forest_ruth.hpp
 /// The fourth-order symplectic composition of Forest and Ruth (Yoshida's triple jump).
 
+#include <springs/integrators/force_quadrature.hpp>
 #include <springs/particle_system.hpp>
 
 #include <cmath>
@@ -30,6 +31,8 @@ struct ForestRuth {
   static constexpr int order = 4;
   static constexpr bool symplectic = true;
   static constexpr bool unconditionally_stable = false;
+  static constexpr ForceQuadrature force_quadrature = ForceQuadrature::stages;
+  static constexpr bool velocity_at_half_steps = false;
 
   template <class M>
   void start(M& model, double) {

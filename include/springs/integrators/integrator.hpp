@@ -5,6 +5,8 @@
 /// An integrator is a struct with
 ///   static constexpr const char* name;  static constexpr int order;
 ///   static constexpr bool symplectic, unconditionally_stable;
+///   static constexpr ForceQuadrature force_quadrature;  // how its kicks weigh the force over a step
+///   static constexpr bool velocity_at_half_steps;       // system.v is V^{n-1/2}, not V^n
 ///   template <class Model> void start(Model&, double dt);   // once, before the first step
 ///   template <class Model> void step(Model&, double dt);    // X^n -> X^{n+1}
 ///   template <int Dim> void synchronized_velocity(const ParticleSystem<Dim>&, double dt,
@@ -28,6 +30,20 @@
 /// | blanes-moan6     | 6 (1 with damping) | yes | yes   | 11                | dt < 9.07/omega       |
 /// | dopri5           | 5, adaptive (atol, rtol) | no | no | 6 per step tried  | its controller keeps h stable |
 /// | tsit5            | 5, adaptive (atol, rtol) | no | no | 6 per step tried  | its controller keeps h stable |
+///
+/// force_quadrature (force_quadrature.hpp) and velocity_at_half_steps tell an observer of the
+/// steps how to replay them: which sum of the forces system.f shows between steps the velocity
+/// update amounts to, and whether the stored velocity lags the positions by half a step (then
+/// V^n = V^{n-1/2} + (dt/2) M^{-1} F^n, what synchronized_velocity() returns). experiments/
+/// marble_drop.hpp closes its momentum and energy ledgers with them.
+///
+/// | name             | force_quadrature    | velocity_at_half_steps |
+/// |------------------|---------------------|------------------------|
+/// | leapfrog         | trapezoid           | yes                    |
+/// | euler            | left_sum            | no                     |
+/// | symplectic-euler | left_sum            | no                     |
+/// | verlet           | trapezoid_predicted | no                     |
+/// | every other one  | stages              | no                     |
 ///
 /// Adaptive integrators (dopri5, tsit5) have `static constexpr bool adaptive = true`, the tolerances
 /// absolute_tolerance and relative_tolerance, and statistics() (accepted and rejected steps);

@@ -2,6 +2,7 @@
 /// \file leapfrog.hpp
 /// The leap-frog integrator of the exercise, Eqs. (32)-(33).
 
+#include <springs/integrators/force_quadrature.hpp>
 #include <springs/integrators/fused_step.hpp>
 #include <springs/particle_system.hpp>
 
@@ -25,6 +26,8 @@ struct LeapFrog {
   static constexpr int order = 2;
   static constexpr bool symplectic = true;
   static constexpr bool unconditionally_stable = false;
+  static constexpr ForceQuadrature force_quadrature = ForceQuadrature::trapezoid;
+  static constexpr bool velocity_at_half_steps = true;
 
   template <class M>
   void start(M& model, double dt) {

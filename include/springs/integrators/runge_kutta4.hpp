@@ -3,6 +3,7 @@
 /// The classical fourth-order Runge-Kutta method on the first-order system X' = V, V' = M^{-1} F.
 
 #include <springs/integrators/detail/scratch.hpp>
+#include <springs/integrators/force_quadrature.hpp>
 #include <springs/particle_system.hpp>
 
 namespace springs {
@@ -25,6 +26,8 @@ struct RungeKutta4 {
   static constexpr int order = 4;
   static constexpr bool symplectic = false;
   static constexpr bool unconditionally_stable = false;
+  static constexpr ForceQuadrature force_quadrature = ForceQuadrature::stages;
+  static constexpr bool velocity_at_half_steps = false;
 
   template <class M>
   void start(M& model, double) {

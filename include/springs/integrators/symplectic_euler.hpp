@@ -2,6 +2,7 @@
 /// \file symplectic_euler.hpp
 /// Symplectic (semi-implicit) Euler: leap-frog's kick-drift with the velocity read at integer steps.
 
+#include <springs/integrators/force_quadrature.hpp>
 #include <springs/particle_system.hpp>
 
 namespace springs {
@@ -22,6 +23,8 @@ struct SymplecticEuler {
   static constexpr int order = 1;
   static constexpr bool symplectic = true;
   static constexpr bool unconditionally_stable = false;
+  static constexpr ForceQuadrature force_quadrature = ForceQuadrature::left_sum;
+  static constexpr bool velocity_at_half_steps = false;
 
   template <class M>
   void start(M& model, double) {

@@ -3,6 +3,7 @@
 /// Velocity Verlet with synchronised velocities, second order with velocity-dependent damping.
 
 #include <springs/integrators/detail/scratch.hpp>
+#include <springs/integrators/force_quadrature.hpp>
 #include <springs/particle_system.hpp>
 
 namespace springs {
@@ -36,6 +37,8 @@ struct VelocityVerlet {
   static constexpr int order = 2;
   static constexpr bool symplectic = true;
   static constexpr bool unconditionally_stable = false;
+  static constexpr ForceQuadrature force_quadrature = ForceQuadrature::trapezoid_predicted;
+  static constexpr bool velocity_at_half_steps = false;
 
   template <class M>
   void start(M& model, double) {
