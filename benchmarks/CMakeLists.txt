@@ -25,7 +25,7 @@ if(SPRINGS_NATIVE AND SPRINGS_BUILD_TESTS)
   find_package(Catch2 REQUIRED)
   include(Catch)
   add_executable(springs_native_kernel_tests ${PROJECT_SOURCE_DIR}/tests/main.cpp
-                 ${PROJECT_SOURCE_DIR}/tests/test_spring_kernel.cpp ${PROJECT_SOURCE_DIR}/tests/test_fused_step.cpp)
+                 ${PROJECT_SOURCE_DIR}/tests/forces/test_spring_kernel.cpp ${PROJECT_SOURCE_DIR}/tests/integrators/test_fused_step.cpp)
   target_link_libraries(springs_native_kernel_tests PRIVATE springs::springs Catch2::Catch2)
   target_compile_options(springs_native_kernel_tests PRIVATE -march=native -ffp-contract=off -Wall -Wextra)
   catch_discover_tests(springs_native_kernel_tests TEST_PREFIX "native.")

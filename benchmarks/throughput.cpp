@@ -275,7 +275,7 @@ void measure(const std::array<long, Dim>& counts, const Limits& limits, double s
 /// start: per call the state at t = 0 is restored and `slide_steps` leap-frog steps of dt = 2e-3
 /// (exercise 3's) are taken, by LeapFrog::step ("step": fused with the per-particle contacts)
 /// and by the separate passes kick, drift, colliders.apply, forces ("passes"; in the plain
-/// columns). Both give the same bits (tests/test_fused_step.cpp); the time is per step.
+/// columns). Both give the same bits (tests/integrators/test_fused_step.cpp); the time is per step.
 constexpr int slide_steps = 500;
 
 template <int Dim, class Floor>

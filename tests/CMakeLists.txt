@@ -1,9 +1,22 @@
 find_package(Catch2 REQUIRED)
 include(Catch)
 
-# One test executable from every tests/test_*.cpp; each TEST_CASE is its own ctest test.
-file(GLOB springs_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# One test executable from every tests/<folder>/test_*.cpp; each TEST_CASE is its own ctest test.
+# The folders mirror the library's: tests/<folder>/ tests include/springs/<folder>/, and
+# tests/core/ the top-level headers (particle_system.hpp, spring_list.hpp, simulation.hpp,
+# stability.hpp, diagnostics.hpp, random.hpp, version.hpp), which have no folder of their own;
+# a folder rather than the top of tests/, so that the top holds only the harness (main.cpp,
+# support/) and the other suites (apps/, render/, tools/, consumer/). A test file stays whole
+# where its cases share a helper (the sphere floor's brute-force look-up, the small net): it then
+# lives with the highest layer it uses.
+set(springs_test_folders analysis colliders core event_driven experiments forces integrators io scenes)
+set(springs_test_sources)
+foreach(folder ${springs_test_folders})
+  file(GLOB folder_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/test_*.cpp)
+  list(APPEND springs_test_sources ${folder_sources})
+endforeach()
 add_executable(springs_tests main.cpp ${springs_test_sources})
+target_include_directories(springs_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # "support/..."
 target_link_libraries(springs_tests PRIVATE springs::springs Catch2::Catch2)
 target_compile_options(springs_tests PRIVATE -Wall -Wextra)
 target_compile_definitions(springs_tests PRIVATE SPRINGS_PROJECT_VERSION="${PROJECT_VERSION}")

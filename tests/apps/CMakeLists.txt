@@ -181,7 +181,7 @@ springs_app_test(NAME bonus1.default APP bonus1_slide3d ARGS --scenario ${S}/bon
 springs_app_test(NAME bonus1.micro APP bonus1_slide3d ARGS --scenario ${S}/bonus1_micro.toml
   CHECKS "s['parameters']['kd'] == 0" "s['results']['end'] == 'left_surface'"
          "s['results']['energy']['max_total_drift_relative_to_initial_kinetic'] < 2e-3")
-# One layer on cylinders is the 2D run of ex4a (test_slide3d.cpp checks it to round-off).
+# One layer on cylinders is the 2D run of ex4a (tests/experiments/test_slide3d.cpp checks it to round-off).
 springs_app_test(NAME bonus1.cylinders_one_layer APP bonus1_slide3d ARGS --floor cylinders --layers 1
   CHECKS "s['floor'] == 'cylinders'" "s['results']['contacts'] == 29" "abs(s['results']['friction']['mu'] - 0.167841) < 1e-5")
 springs_app_test(NAME bonus1.direction_45 APP bonus1_slide3d ARGS --direction 45 --circles 40 --floor-depth 40 --layout positions
@@ -204,7 +204,7 @@ endif()
 
 # ---- bonus3_gas -----------------------------------------------------------------------------------
 # (a) The wall pressure over its block error must match the hard-sphere law with the walls' cut of
-# the pair term (exact to ~1e-4 at eta = 0.0067, see tests/test_gas_experiment.cpp) within 4
+# the pair term (exact to ~1e-4 at eta = 0.0067, see tests/experiments/test_gas.cpp) within 4
 # standard errors plus 1e-4; the ideal law NkT/V lies 2.4 % (> 100 errors) below it. Collisions
 # are elastic: E_k changes by round-off only.
 springs_app_test(NAME bonus3.part_a APP bonus3_gas ARGS --scenario ${S}/bonus3_a.toml

@@ -29,7 +29,7 @@ namespace springs::detail {
 /// Portable pack of L lanes: every operation lane by lane in plain double arithmetic. Fused:
 /// muladd and mulsub are single roundings (std::fma), as in AvxPack; else a product and a sum,
 /// as in SsePack. PortablePack<2, false> and SsePack, and PortablePack<4, true> and AvxPack,
-/// give the same bits (tests/test_spring_kernel.cpp; without FMA contraction of the portable
+/// give the same bits (tests/forces/test_spring_kernel.cpp; without FMA contraction of the portable
 /// arithmetic by the compiler, i.e. the default flags).
 template <int L, bool Fused>
 struct PortablePack {

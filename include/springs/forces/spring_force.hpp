@@ -45,7 +45,7 @@ namespace springs {
 ///
 /// Determinism: every spring's force comes from one compiled loop per kernel, and each row of f
 /// receives its contributions in the same order whatever the thread count, so the result is
-/// bit-identical for 1, 2, ... threads (tests/test_spring_kernel.cpp).
+/// bit-identical for 1, 2, ... threads (tests/forces/test_spring_kernel.cpp).
 ///
 /// Leap-frog fuses its kick and drift with the diagonal kernel's pass over memory
 /// (detail::fused_leapfrog_step, integrators/fused_step.hpp).

@@ -10,7 +10,7 @@
 /// coefficient)^{1/order} (s = force evaluations per step). The last kick and drift of each
 /// half follow from consistency (sum of kicks = sum of drifts = 1) and are computed here, so
 /// the tables are exactly consistent. Both are checked by their measured convergence order
-/// (tests/test_integrators_optimised.cpp): one wrong digit drops the order to 2.
+/// (tests/integrators/test_integrators_optimised.cpp): one wrong digit drops the order to 2.
 
 #include <springs/integrators/composition.hpp>
 

@@ -23,7 +23,7 @@
 
 /// [[gnu::flatten]] where it pays: an optimised build without AddressSanitizer. It is a speed
 /// hint only; flattening ASan-instrumented code into one function cost minutes of compile time
-/// per translation unit (tests/test_fused_step.cpp: 210 s at -O1 under ASan), for no use there.
+/// per translation unit (tests/integrators/test_fused_step.cpp: 210 s at -O1 under ASan), for no use there.
 #if defined(__OPTIMIZE__) && !defined(__SANITIZE_ADDRESS__)
 #define SPRINGS_FLATTEN [[gnu::flatten]]
 #else
@@ -63,11 +63,11 @@ template <int Dim>
 /// rows have all their spring terms, f -= m g e_y on them. Every spring reads particles that
 /// have moved already and every particle is kicked before its force is reset. The same
 /// arithmetic, in the same order, as the unfused step (kick, drift, f = 0, springs, gravity):
-/// the same bits (tests/test_fused_step.cpp).
+/// the same bits (tests/integrators/test_fused_step.cpp).
 /// Colliders: collide(p0, p1) runs on every particle range [p0, p1) right after its drift, in
 /// index order, before any spring reads those particles: for colliders that touch one particle
 /// at a time (CircleSurface::apply_particle, SphereFloor::apply_particle) the same as the
-/// unfused kick, drift, colliders.apply, forces (tests/test_fused_step.cpp).
+/// unfused kick, drift, colliders.apply, forces (tests/integrators/test_fused_step.cpp).
 /// Threads: phase 1 moves the first and last max_delta + 1 particles of each thread's range
 /// (the ones its neighbours' springs read), phase 2 runs the sweep over each range.
 /// Returns false, having done nothing, when the springs do not take the diagonal kernel, or

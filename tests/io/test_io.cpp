@@ -1,8 +1,6 @@
-// Output files: CSV header and rows, checked and atomic writes, number formatting; the seeded generator.
+// Output files: CSV header and rows, checked and atomic writes, number formatting.
 #include <springs/io/csv_writer.hpp>
 #include <springs/io/output_file.hpp>
-#include <springs/random.hpp>
-#include <springs/version.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -12,6 +10,7 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <string>
 
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -19,15 +18,16 @@
 
 using namespace springs;
 using Catch::Matchers::Contains;
-using Catch::Matchers::WithinAbs;
 
 namespace {
+
 std::string slurp(const std::string& path) {
   std::ifstream in(path);
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
 }
+
 }  // namespace
 
 TEST_CASE("CSV: a header with units, one exact row per call, complete after close", "[io][csv]") {
@@ -108,42 +108,4 @@ TEST_CASE("write_file_atomically: all of the new text or the old file, no tempor
   CHECK_THROWS_WITH(io::write_file_atomically("/nonexistent-dir/s.json", "x"),
                     Contains("cannot open /nonexistent-dir/s.json.tmp-") && Contains("No such file or directory"));
   std::remove(path.c_str());
-}
-
-TEST_CASE("Random: the same seed gives the same numbers, with the right distributions", "[random]") {
-  Random a(42), b(42), c(43);
-  for (int i = 0; i < 10; ++i) {
-    const double x = a.uniform();
-    CHECK(x == b.uniform());
-    CHECK(x != c.uniform());
-  }
-  // mt19937_64 is specified by the standard: its 10000th output from the default seed 5489 is
-  // 9981545732273789042, so uniform() = (that >> 11) * 2^-53 on every platform.
-  Random d(5489);
-  double u = 0.0;
-  for (int i = 0; i < 10000; ++i) u = d.uniform();
-  CHECK(u == static_cast<double>(9981545732273789042ULL >> 11) * 0x1.0p-53);
-  // Moments over n = 10^6 draws: the standard error of the mean is sigma/sqrt(n) (2.9e-4 for
-  // U(0,1), 1e-3 for N(0,1)); allow 5 standard errors. The variance has standard error
-  // sigma^2 sqrt(2/n) (1.4e-3 for N(0,1)).
-  Random r(7);
-  const int n = 1000000;
-  double su = 0, su2 = 0, sn = 0, sn2 = 0;
-  for (int i = 0; i < n; ++i) {
-    const double x = r.uniform(), y = r.normal();
-    REQUIRE(x >= 0.0);
-    REQUIRE(x < 1.0);
-    su += x;
-    su2 += x * x;
-    sn += y;
-    sn2 += y * y;
-  }
-  CHECK_THAT(su / n, WithinAbs(0.5, 5 * 2.9e-4));
-  CHECK_THAT(su2 / n - (su / n) * (su / n), WithinAbs(1.0 / 12.0, 5 * 0.3e-4 * 3));
-  CHECK_THAT(sn / n, WithinAbs(0.0, 5e-3));
-  CHECK_THAT(sn2 / n, WithinAbs(1.0, 5 * 1.4e-3));
-}
-
-TEST_CASE("The library version matches the CMake project version", "[version]") {
-  CHECK(std::string(springs::version) == SPRINGS_PROJECT_VERSION);
 }

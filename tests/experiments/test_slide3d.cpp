@@ -1,6 +1,6 @@
-// Bonus exercise 1: the 3D lattice, the sphere floor, the generic sliding object and the slide
-// experiment in 3D; the floor layouts, the end of the decelerating phase and the sweep.
-#include <springs/analysis/friction.hpp>
+// Bonus exercise 1: the sphere floor, the generic sliding object and the slide experiment in 3D,
+// and the sweep. The sphere floor's own tests are here too: they share the brute-force look-up
+// with the runs on the floor.
 #include <springs/colliders/circle_surface.hpp>
 #include <springs/colliders/sphere_floor.hpp>
 #include <springs/experiments/slide.hpp>
@@ -8,7 +8,6 @@
 #include <springs/integrators/leapfrog.hpp>
 #include <springs/interrupt.hpp>
 #include <springs/random.hpp>
-#include <springs/scenes/lattice.hpp>
 #include <springs/scenes/sliding_object.hpp>
 #include <springs/stability.hpp>
 
@@ -66,23 +65,6 @@ Vector3 angular_momentum_about_origin(const ParticleSystem3& s) {
 }
 
 }  // namespace
-
-TEST_CASE("3D lattice spring counts follow the closed form", "[lattice][3d]") {
-  for (long a = 1; a <= 4; ++a) {
-    for (long b = 1; b <= 4; ++b) {
-      for (long c = 1; c <= 3; ++c) {
-        scenes::LatticeDefinition<3> d;
-        d.counts = {a, b, c};
-        const auto lat = scenes::make_lattice(d);
-        // Axis springs, two face diagonals per face orientation, four body diagonals per cell.
-        const long axis = (a - 1) * b * c + a * (b - 1) * c + a * b * (c - 1);
-        const long face = 2 * ((a - 1) * (b - 1) * c + (a - 1) * b * (c - 1) + a * (b - 1) * (c - 1));
-        const long body = 4 * (a - 1) * (b - 1) * (c - 1);
-        CHECK(static_cast<long>(lat.springs.size()) == axis + face + body);
-      }
-    }
-  }
-}
 
 TEST_CASE("The 3D object at rest with g = 0 above the floor stays at rest", "[sliding][3d]") {
   auto d = object_3d();
@@ -344,55 +326,6 @@ TEST_CASE("In 2D the slide goes towards -x with direction 180", "[sliding]") {
   CHECK(r.mu_from_impulse > 0.05);
   d.direction = 90.0;
   CHECK_THROWS_AS(scenes::make_sliding_object(d), std::invalid_argument);
-}
-
-TEST_CASE("The two layouts: positions jitter about the grid, gaps accumulate the noise", "[circle_surface]") {
-  // Over 100 seeds, the mean squared offset of centre 399 from 399 R: with positions it is the
-  // noise variance 0.01 R^2 (sd of the mean 0.0014); with gaps the random walk's 399 x 0.01 = 3.99
-  // (sd of the mean 0.56).
-  double positions = 0.0, gaps = 0.0;
-  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
-    CircleSurfaceDefinition d;
-    d.count = 400;
-    d.seed = seed;
-    d.layout = FloorLayout::positions;
-    positions += std::pow(make_circle_surface(d).centre_x.back() - 399.0, 2) / 100.0;
-    d.layout = FloorLayout::gaps;
-    gaps += std::pow(make_circle_surface(d).centre_x.back() - 399.0, 2) / 100.0;
-  }
-  CHECK(positions < 0.02);  // 7 sd above 0.01
-  CHECK(gaps > 2.0);        // 3.5 sd below 3.99
-  // Without noise both are the regular grid.
-  CircleSurfaceDefinition d;
-  d.noise = 0.0;
-  const auto a = make_circle_surface(d).centre_x;
-  d.layout = FloorLayout::positions;
-  CHECK(make_circle_surface(d).centre_x == a);
-}
-
-TEST_CASE("The end of the decelerating phase is found, and a straight line has none", "[friction]") {
-  std::vector<double> t, v, line;
-  for (int i = 0; i <= 2000; ++i) {
-    t.push_back(0.01 * i);
-    // Deceleration at -0.5 until t = 8, then a creep at 1 with a slope of -0.01.
-    v.push_back(t.back() < 8.0 ? 5.0 - 0.5 * t.back() : 1.0 - 0.01 * (t.back() - 8.0));
-    line.push_back(5.0 - 0.2 * t.back());
-  }
-  const auto p = analysis::split_sliding_phases(t, v, 0.0);
-  REQUIRE(p.creeping);
-  CHECK_THAT(p.t_break, WithinAbs(7.99, 0.011));  // the last sample before 8, to one sample
-  CHECK_THAT(p.deceleration_slope, WithinRel(-0.5, 1e-9));
-  CHECK_THAT(p.creep_slope, WithinRel(-0.01, 1e-6));
-  CHECK_THAT(p.creep_duration, WithinAbs(12.0, 0.011));
-  CHECK_THAT(p.creep_mean_speed, WithinRel(0.94, 1e-3));  // 1 - 0.01 x 6, the mid-creep value
-  CHECK_THAT(analysis::estimate_friction(t, v, 1.0, 0.0, p.t_break).mu, WithinRel(0.5, 1e-9));
-  const auto q = analysis::split_sliding_phases(t, line, 0.0);
-  CHECK_FALSE(q.creeping);
-  CHECK(q.t_break == t.back());
-  // A flat tail at 4 of the 5 it started with is a pause between reflections, not a creep.
-  std::vector<double> fast;
-  for (double x : t) fast.push_back(x < 2.0 ? 5.0 - 0.5 * x : 4.0);
-  CHECK_FALSE(analysis::split_sliding_phases(t, fast, 0.0).creeping);
 }
 
 TEST_CASE("An interrupted sweep counts only the runs that finished and draws no conclusion", "[sliding][sweep]") {
