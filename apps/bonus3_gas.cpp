@@ -19,7 +19,9 @@
 #include <vector>
 
 using namespace springs;
+using namespace springs::analysis;
 using namespace springs::experiments;
+using namespace springs::scenes;
 
 namespace {
 

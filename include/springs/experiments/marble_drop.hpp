@@ -4,15 +4,13 @@
 /// and energy ledgers, the bounces, the largest sag and the time to settle.
 
 #include <springs/analysis/static_equilibrium.hpp>
-#include <springs/colliders/collider_set.hpp>
 #include <springs/colliders/marble_contact.hpp>
 #include <springs/energies.hpp>
-#include <springs/forces/force_set.hpp>
 #include <springs/forces/gravity.hpp>
 #include <springs/forces/linear_drag.hpp>
 #include <springs/forces/spring_force.hpp>
 #include <springs/integrators/integrator.hpp>
-#include <springs/model.hpp>
+#include <springs/scenes/marble_net.hpp>
 #include <springs/scenes/net.hpp>
 #include <springs/simulation.hpp>
 #include <springs/stability.hpp>
@@ -26,13 +24,10 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 #include <utility>
 #include <vector>
 
 namespace springs::experiments {
-
-using MarbleNetModel = Model<3, ForceSet<SpringForce, Gravity, LinearDrag>, ColliderSet<MarbleContact>>;
 
 /// How a drop is run. The step-size fractions are the guard against tunnelling (see
 /// tunnelling_time_step and MarbleDrop).
@@ -134,10 +129,11 @@ inline void dissipative_forces(const Matrix3& x, const Matrix3& v, const Particl
   }
 }
 
-/// The velocity of one particle at the instant of x (leap-frog keeps v half a step back).
+/// The velocity of one particle at the instant of x (an integrator with velocity_at_half_steps,
+/// leap-frog, keeps v half a step back).
 template <class I>
 Vector3 synchronized_velocity_of(const ParticleSystem<3>& s, Index i, double dt) {
-  if constexpr (std::is_same_v<I, LeapFrog>) {
+  if constexpr (I::velocity_at_half_steps) {
     return s.v.row(i) + (0.5 * dt * s.inverse_mass[i]) * s.f.row(i);
   } else {
     return s.v.row(i);
@@ -179,31 +175,9 @@ inline analysis::StaticEquilibrium static_rest(const scenes::NetDefinition& d) {
   return analysis::solve_static_equilibrium(net.system, net.springs, net.marble, d.marble_radius, st);
 }
 
-/// A built drop: the model with the marble's contact, and the net's layout.
-struct MarbleDropScene {
-  MarbleNetModel model;
-  scenes::Net net;
-  std::vector<Index> fixed;  ///< indices of the fixed border particles
-};
-
-inline MarbleDropScene make_marble_drop(const scenes::NetDefinition& d, const MarbleDropSettings& settings) {
-  MarbleDropScene sc;
-  sc.net = scenes::make_net(d);
-  MarbleContact contact;
-  contact.marble = sc.net.marble;
-  contact.radius = d.marble_radius;
-  contact.restitution = d.restitution;
-  contact.grid = sc.net.grid;
-  contact.margin = settings.margin > 0.0 ? settings.margin : 3.0 * d.spacing;
-  SpringForce springs;
-  springs.springs = sc.net.springs;
-  sc.model.system = sc.net.system;
-  sc.model.forces = ForceSet<SpringForce, Gravity, LinearDrag>(springs, Gravity{d.g}, LinearDrag{d.drag});
-  sc.model.colliders = ColliderSet<MarbleContact>(contact);
-  for (Index p = 0; p < sc.net.net_size(); ++p) {
-    if (sc.model.system.is_fixed(p)) sc.fixed.push_back(p);
-  }
-  return sc;
+/// The drop's scene (scenes/marble_net.hpp), with the contact's lookup margin of `settings`.
+inline scenes::MarbleNetScene make_marble_drop(const scenes::NetDefinition& d, const MarbleDropSettings& settings) {
+  return scenes::make_marble_net(d, settings.margin);
 }
 
 /// Runs the drop with integrator I. The run observes every step (the ledgers need each step's
@@ -216,7 +190,8 @@ inline MarbleDropScene make_marble_drop(const scenes::NetDefinition& d, const Ma
 /// fixed particles J_c (MarbleContact::fixed_impulse),
 ///   P(t) - P(0) = J_gravity + J_border + J_drag,
 ///   J_gravity = -M_free g t e_y,  J_border = Q[B] + J_c,  J_drag = Q[-c sum_free v],
-/// where Q is the integrator's own quadrature of the force over the steps: the trapezoid
+/// where Q is the integrator's own quadrature of the force over the steps, as it states it
+/// (I::force_quadrature, integrators/force_quadrature.hpp): the trapezoid
 /// dt (B^0/2 + B^1 + ... + B^n/2) for leapfrog (with synchronised velocities) and verlet, the
 /// left sum dt (B^0 + ... + B^{n-1}) for euler and symplectic-euler. For these the books close
 /// to round-off (ledger_exact; verlet only without drag, since its force sees the predictor V*,
@@ -236,7 +211,7 @@ inline MarbleDropScene make_marble_drop(const scenes::NetDefinition& d, const Ma
 /// that moved sideways further than the lookup margin (the contact could miss it); the marble's
 /// centre below every net particle near its axis (it went through the net).
 template <class I, class OnSample>
-MarbleDropResult run_marble_drop(MarbleDropScene& sc, I& integrator, const MarbleDropSettings& settings,
+MarbleDropResult run_marble_drop(scenes::MarbleNetScene& sc, I& integrator, const MarbleDropSettings& settings,
                                  OnSample&& on_sample) {
   auto& model = sc.model;
   auto& s = model.system;
@@ -247,12 +222,13 @@ MarbleDropResult run_marble_drop(MarbleDropScene& sc, I& integrator, const Marbl
   const NetGrid grid = sc.net.grid;
   const Index marble = sc.net.marble;
   const double radius = contact.radius;
-  const bool trapezoid = !(std::is_same_v<I, ExplicitEuler> || std::is_same_v<I, SymplecticEuler>);
+  constexpr ForceQuadrature quadrature = I::force_quadrature;
+  const bool trapezoid = quadrature != ForceQuadrature::left_sum;
 
   MarbleDropResult result;
-  result.ledger_exact = std::is_same_v<I, LeapFrog> || std::is_same_v<I, ExplicitEuler> ||
-                        std::is_same_v<I, SymplecticEuler> ||
-                        (std::is_same_v<I, VelocityVerlet> && model.forces.get<LinearDrag>().coefficient == 0.0);
+  result.ledger_exact = quadrature == ForceQuadrature::left_sum || quadrature == ForceQuadrature::trapezoid ||
+                        (quadrature == ForceQuadrature::trapezoid_predicted &&
+                         model.forces.get<LinearDrag>().coefficient == 0.0);
   double free_mass = 0.0;
   for (Index p = 0; p < s.size(); ++p) {
     if (!s.is_fixed(p)) free_mass += s.mass[p];
@@ -479,8 +455,8 @@ struct MarbleDropPlan {
 /// Plans the step of `scene` for `request` (its duration the run's): --dt auto takes the lower of
 /// the stability and the no-tunnelling choices; a given dt above the no-tunnelling limit is
 /// refused (std::invalid_argument, exit 2 in the apps) unless forced.
-inline MarbleDropPlan plan_marble_drop(const MarbleDropScene& scene, const scenes::NetDefinition& d, IntegratorKind kind,
-                                       const TimeStepRequest& request) {
+inline MarbleDropPlan plan_marble_drop(const scenes::MarbleNetScene& scene, const scenes::NetDefinition& d,
+                                       IntegratorKind kind, const TimeStepRequest& request) {
   MarbleDropPlan p;
   p.step = plan_time_step(kind, estimate_stability(scene.model.system, scene.net.springs), request);
   p.no_tunnelling_auto = tunnelling_time_step(d);        // 1 % of R per step
@@ -532,7 +508,7 @@ struct MarbleDropStudy {
 /// Runs the drop (run_marble_drop) and, when `static_solve` is set and the run was not
 /// interrupted, compares its end with the static equilibrium.
 template <class I, class OnSample>
-MarbleDropStudy run_marble_study(MarbleDropScene& scene, const scenes::NetDefinition& d, I& integrator,
+MarbleDropStudy run_marble_study(scenes::MarbleNetScene& scene, const scenes::NetDefinition& d, I& integrator,
                                  const MarbleDropSettings& settings, bool static_solve, OnSample&& on_sample) {
   MarbleDropStudy s;
   s.drop = run_marble_drop(scene, integrator, settings, std::forward<OnSample>(on_sample));
