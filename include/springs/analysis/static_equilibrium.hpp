@@ -11,7 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
+#include <limits>
 #include <vector>
 
 namespace springs::analysis {
@@ -26,15 +26,17 @@ struct StaticEquilibriumSettings {
   double max_move_fraction = 0.05; ///< largest move of a particle per iteration, in marble radii [1]
 };
 
+/// The answer, when `converged`: every field but `converged`, `gradient_norm` and `iterations` is
+/// NaN otherwise, so that an unconverged solve cannot be read as a resting state.
 struct StaticEquilibrium {
   Matrix3 x;                    ///< positions at rest (fixed particles unchanged) [length]
   double marble_y = 0.0;        ///< height of the marble's centre [length]
   double lowest_net_y = 0.0;    ///< lowest net particle [length]
-  double border_reaction_y = 0.0;  ///< vertical force of the fixed border on the rest [force]
+  double border_reaction_y = 0.0;  ///< vertical force of the fixed border (its springs and its particles' contact with the marble) on the rest [force]
   double max_penetration = 0.0; ///< deepest particle inside the marble [length]
   double gradient_norm = 0.0;   ///< |grad E| at the end [force]
   int iterations = 0;           ///< Newton iterations in all
-  bool converged = false;
+  bool converged = false;       ///< |grad E| < gradient_tolerance x (total weight) at k_c = penalty_end
 };
 
 /// Minimises, over the free particles' positions (the marble included),
@@ -49,12 +51,18 @@ struct StaticEquilibrium {
 /// of a pre-tensioned net), and k_c n n^T per contact (its negative curvature term dropped); a
 /// diagonal shift (from 1e-9 x the largest diagonal, raised until the LDL^T pivots are positive
 /// and the step descends) keeps the marble's sideways directions regular while it touches a
-/// single particle. Solved with Eigen's SimplicialLDLT.
+/// single particle. Solved with Eigen's SimplicialLDLT, whose symbolic analysis (ordering and
+/// elimination tree) holds for one sparsity pattern only: the contact blocks come and go as
+/// particles touch and leave the marble, so the pattern is compared at every iteration and
+/// analysed again when it changed (factorising a new pattern with an old analysis writes past
+/// the factor's storage).
 ///
 /// `s` gives the masses, the fixed particles and the start. The marble should start well inside
 /// the net (e.g. its centre half a radius above the flat net, so that many particles touch it):
 /// the contact term is its only coupling, and a marble touching one particle can slip off it.
-/// Net particles are those below `marble`.
+/// Net particles are those below `marble`. The result is unconverged (see StaticEquilibrium) when
+/// the last stage ends without |grad E| < gradient_tolerance x weight, or when no shift gives a
+/// descent direction.
 inline StaticEquilibrium solve_static_equilibrium(const ParticleSystem<3>& s, const SpringList& springs, Index marble,
                                                   double radius, const StaticEquilibriumSettings& st = {}) {
   const Index n = s.size();
@@ -92,6 +100,7 @@ inline StaticEquilibrium solve_static_equilibrium(const ParticleSystem<3>& s, co
   std::vector<Eigen::Triplet<double>> triplets;
   Eigen::SparseMatrix<double> hessian(size, size);
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
+  std::vector<int> analysed_outer, analysed_inner;  // the pattern solver's analysis is for
   auto add_block = [&](Index a, Index b, const Eigen::Matrix3d& m) {
     const Index da = dof[static_cast<std::size_t>(a)], db = dof[static_cast<std::size_t>(b)];
     if (da < 0 || db < 0) return;
@@ -108,6 +117,9 @@ inline StaticEquilibrium solve_static_equilibrium(const ParticleSystem<3>& s, co
     grad.setZero();
     triplets.clear();
     const Eigen::Matrix3d eye = Eigen::Matrix3d::Identity();
+    // Every diagonal block is in the pattern (a marble touching nothing has no other entry), so
+    // the shift below changes values only, never the pattern.
+    for (Index p = 0; p < n; ++p) add_block(p, p, Eigen::Matrix3d::Zero());
     for (Index a = 0; a < springs.particle_count(); ++a) {
       for (Index k = springs.offsets[a]; k < springs.offsets[a + 1]; ++k) {
         const Index b = springs.other[k];
@@ -141,29 +153,45 @@ inline StaticEquilibrium solve_static_equilibrium(const ParticleSystem<3>& s, co
     }
     hessian.setFromTriplets(triplets.begin(), triplets.end());
   };
+  // The symbolic analysis, redone when the pattern differs from the one it was made for.
+  auto analyse_if_changed = [&]() {
+    const int* outer = hessian.outerIndexPtr();
+    const int* inner = hessian.innerIndexPtr();
+    const auto columns = static_cast<std::size_t>(hessian.outerSize()) + 1;
+    const auto entries = static_cast<std::size_t>(hessian.nonZeros());
+    if (analysed_outer.size() == columns && analysed_inner.size() == entries &&
+        std::equal(outer, outer + columns, analysed_outer.begin()) &&
+        std::equal(inner, inner + entries, analysed_inner.begin())) {
+      return;
+    }
+    solver.analyzePattern(hessian);
+    analysed_outer.assign(outer, outer + columns);
+    analysed_inner.assign(inner, inner + entries);
+  };
   // Solves (H + shift I) step = -grad, raising the shift until the factorisation is positive
   // definite and the step goes downhill (round-off can leave LDL^T of a semidefinite H with a
-  // negative pivot). Returns the slope grad . step.
-  auto newton_step = [&](bool first) {
+  // negative pivot). Returns the slope grad . step, or 0 if no shift gave a descent direction.
+  auto newton_step = [&]() {
+    analyse_if_changed();
     double largest = 0.0;
     for (Index i = 0; i < size; ++i) largest = std::max(largest, hessian.coeff(i, i));
     double shift = 1e-9 * largest, added = 0.0;
     for (int attempt = 0; attempt < 12; ++attempt, shift *= 100.0) {
       for (Index i = 0; i < size; ++i) hessian.coeffRef(i, i) += shift - added;
       added = shift;
-      if (first && attempt == 0) solver.analyzePattern(hessian);
       solver.factorize(hessian);
       if (solver.info() != Eigen::Success || !(solver.vectorD().minCoeff() > 0.0)) continue;
       step = solver.solve(-grad);
       const double slope = grad.dot(step);
       if (slope < 0.0) return slope;
     }
-    throw std::runtime_error("static equilibrium: no descent direction found");
+    return 0.0;
   };
 
   StaticEquilibrium out;
   double kc = st.penalty_start;
-  while (true) {
+  bool stuck = false;  // no descent direction: the solve ends unconverged
+  while (!stuck) {
     bool stage_converged = false;
     for (int it = 0; it < st.max_iterations; ++it) {
       linearise(kc);
@@ -172,7 +200,11 @@ inline StaticEquilibrium solve_static_equilibrium(const ParticleSystem<3>& s, co
         stage_converged = true;
         break;
       }
-      const double slope = newton_step(it == 0);
+      const double slope = newton_step();
+      if (!(slope < 0.0)) {
+        stuck = true;
+        break;
+      }
       ++out.iterations;
       const double e0 = energy(x, kc);
       // Trust region: no particle moves more than max_move per iteration, so the marble cannot
@@ -193,10 +225,16 @@ inline StaticEquilibrium solve_static_equilibrium(const ParticleSystem<3>& s, co
       x = trial;
     }
     if (kc >= st.penalty_end) {
-      out.converged = stage_converged;
+      out.converged = stage_converged && !stuck;
       break;
     }
     kc = std::min(kc * st.penalty_factor, st.penalty_end);
+  }
+  if (!out.converged) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    out.x = Matrix3::Constant(x.rows(), x.cols(), nan);
+    out.marble_y = out.lowest_net_y = out.border_reaction_y = out.max_penetration = nan;
+    return out;
   }
   out.x = x;
   out.marble_y = x(marble, 1);
@@ -204,7 +242,8 @@ inline StaticEquilibrium solve_static_equilibrium(const ParticleSystem<3>& s, co
   for (Index p = 0; p < marble; ++p) {
     out.max_penetration = std::max(out.max_penetration, radius - (x.row(p) - x.row(marble)).norm());
   }
-  // Border reaction: the spring forces the fixed particles exert on the free ones, summed.
+  // Border reaction: the forces the fixed particles exert on the free ones, summed: through
+  // their springs, and through their contact with the marble (the penalty force k_c depth n).
   double reaction = 0.0;
   for (Index a = 0; a < springs.particle_count(); ++a) {
     for (Index k = springs.offsets[a]; k < springs.offsets[a + 1]; ++k) {
@@ -215,6 +254,12 @@ inline StaticEquilibrium solve_static_equilibrium(const ParticleSystem<3>& s, co
       const Vector3 f_on_a = -springs.ks[k] * (l - springs.rest_length[k]) * r / l;
       reaction += s.is_fixed(a) ? -f_on_a[1] : f_on_a[1];
     }
+  }
+  for (Index p = 0; p < marble; ++p) {
+    if (!s.is_fixed(p)) continue;
+    const Vector3 d = x.row(marble) - x.row(p);
+    const double depth = radius - d.norm();
+    if (depth > 0.0) reaction += kc * depth * d[1] / d.norm();
   }
   out.border_reaction_y = reaction;
   return out;
