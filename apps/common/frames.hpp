@@ -45,15 +45,15 @@ struct FrameOptions {
   std::string video;              ///< --video FILE.mp4: frames piped to ffmpeg instead of PNG files
 };
 
-/// Width and height [pixels] from "WxH", each even and in [16, 7680]; throws InvalidValue.
+/// Width and height [pixels] from "WxH" (the size rule of numbers.hpp), each even and in
+/// [16, 7680]; throws InvalidValue.
 inline std::pair<int, int> parse_frame_size(const std::string& text) {
-  int w = 0, h = 0;
-  char tail = 0;
-  if (std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 16 || h < 16 || w > 7680 || h > 7680 ||
-      w % 2 || h % 2) {
-    throw InvalidValue("value " + shown_text(text) + " is not allowed (allowed: WxH, each even and in [16, 7680])");
+  const std::string allowed = "WxH, each even and in [16, 7680]";
+  const auto [w, h] = parse_size(text, allowed);
+  if (w < 16 || h < 16 || w > 7680 || h > 7680 || w % 2 || h % 2) {
+    throw InvalidValue("value " + shown_text(text) + " is not allowed (allowed: " + allowed + ")");
   }
-  return {w, h};
+  return {static_cast<int>(w), static_cast<int>(h)};
 }
 
 inline void add_frame_options(Parameters& p, FrameOptions& f) {

@@ -1,5 +1,11 @@
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
+# Catch2 tests of the apps' support headers (apps/common): the number rule and the scenario's values.
+add_executable(springs_app_tests ${PROJECT_SOURCE_DIR}/tests/main.cpp test_numbers.cpp test_scenario_values.cpp)
+target_link_libraries(springs_app_tests PRIVATE springs_app_support Catch2::Catch2)
+target_compile_options(springs_app_tests PRIVATE -Wall -Wextra)
+catch_discover_tests(springs_app_tests TEST_PREFIX "app_support.")
+
 # springs_app_test(NAME <test> APP <target> [ARGS <arg>...] [EXPECT_CODE <n>] [STDERR_REGEX <re>]
 #                  [CHECKS <python expression>...] [NO_OUTPUT] [NO_SUMMARY] [STALE]
 #                  [FSIZE <bytes>] [WHOLE_ROWS <csv file>])
@@ -85,7 +91,8 @@ springs_app_test(NAME ex2.bad_part APP ex2_spring ARGS --part e EXPECT_CODE 2
 springs_app_test(NAME ex2.bad_scenario_key APP ex2_spring ARGS --scenario ${CMAKE_CURRENT_SOURCE_DIR}/bad_key.toml
   EXPECT_CODE 2 STDERR_REGEX "bad_key.toml line 3: key 'spring_constant' is unknown" NO_OUTPUT)
 springs_app_test(NAME ex2.bad_scenario_type APP ex2_spring ARGS --scenario ${CMAKE_CURRENT_SOURCE_DIR}/bad_type.toml
-  EXPECT_CODE 2 STDERR_REGEX "bad_type.toml line 2: key 'dt' must be a number" NO_OUTPUT)
+  EXPECT_CODE 2 STDERR_REGEX "bad_type.toml line 2: key 'dt': value '.small.' \\(a string\\) is not a number or auto \\(allowed: .0, 1. or auto\\)\n"
+  NO_OUTPUT)
 springs_app_test(NAME ex2.bad_scenario_range APP ex2_spring ARGS --scenario ${CMAKE_CURRENT_SOURCE_DIR}/bad_range.toml
   EXPECT_CODE 2 STDERR_REGEX "bad_range.toml line 2: key 'ks': value -3 is not allowed .allowed: .0, inf..\n" NO_OUTPUT)
 springs_app_test(NAME ex2.unstable_dt_refused APP ex2_spring ARGS --part a --dt 0.5 EXPECT_CODE 2

@@ -44,16 +44,53 @@ foreach(app ${ALL_APPS})
   springs_bad_input(scenario_deep_header ${app} "regression_deep_dotted_header.toml line 1: a key with too many dotted parts"
                     --scenario ${PROJECT_SOURCE_DIR}/fuzz/corpus/scenario/regression_deep_dotted_header.toml)
   springs_bad_scenario(deep_array ${app} "arrays or tables nested too deep" "mass = [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[1]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]\n")
-  springs_bad_scenario(wrong_type_overridden ${app} "key 'mass' must be a number" "mass = \"heavy\"\n" --mass 2)
+  springs_bad_scenario(wrong_type_overridden ${app} "key 'mass': value '.heavy.' \\(a string\\) is not a number ${POSITIVE}\n"
+                       "mass = \"heavy\"\n" --mass 2)
   springs_bad_scenario(range ${app} "key 'mass': value -1 is not allowed ${POSITIVE}" "# a comment\nmass = -1\n")
   springs_bad_scenario(inf ${app} "key 'mass': value inf is not allowed" "mass = inf\n")
   springs_bad_scenario(unknown ${app} "key 'masss' is unknown \\(known keys: " "masss = 1\n")
-  springs_bad_scenario(integer_type ${app} "key 'sample_every' must be an integer" "sample_every = 2.5\n")
-  springs_bad_scenario(seed_negative ${app} "key 'seed' must be a non-negative integer" "seed = -3\n")
+  springs_bad_scenario(integer_type ${app} "key 'sample_every': value '2.5' is not an integer \\(allowed: \\[1, 1e\\+09\\]\\)\n"
+                       "sample_every = 2.5\n")
+  springs_bad_scenario(seed_negative ${app} "key 'seed': value '-3' is not a non-negative integer \\(allowed: .0, 2.64\\)\\)\n"
+                       "seed = -3\n")
   springs_bad_scenario(size ${app} "key 'size': value '7x7' is not allowed" "size = \"7x7\"\n")
   springs_bad_scenario(empty_text ${app} "key 'size': value '' is not allowed" "size = \"\"\n")
   springs_bad_scenario(syntax ${app} "" "mass = = 1\n")
 endforeach()
+
+# The number rule (docs/apps.md, "Numbers"), the same for every kind of number: decimal only, the
+# whole text, no blanks; the message names the option, the value and the allowed form.
+set(ROWS "\\(allowed: \\[1, 1000\\]\\)\n")
+springs_bad_input(hex_real ex3_micro "option --ks: value '0x10' is not a number ${POSITIVE}\n" --ks 0x10)
+springs_bad_input(hex_integer ex3_micro "option --rows: value '0x10' is not an integer ${ROWS}" --rows 0x10)
+springs_bad_input(blank_integer ex3_micro "option --rows: value '  5' is not an integer ${ROWS}" --rows "  5")
+springs_bad_input(exponent_integer ex3_micro "option --rows: value '1e1' is not an integer ${ROWS}" --rows 1e1)
+springs_bad_input(blank_real ex3_micro "option --ks: value ' 10' is not a number ${POSITIVE}\n" --ks " 10")
+springs_bad_input(blank_size ex3_micro
+                  "option --size: value ' 64x64' is not a size \\(allowed: WxH, each even and in \\[16, 7680\\]\\)\n"
+                  --size " 64x64")
+springs_bad_input(blank_list ex3_micro "option --sweep-v0: value ' 5' is not a number \\(allowed: at least 2 different" --sweep
+                  --sweep-v0 "3, 5")
+springs_bad_input(hex_seed ex1_random "option --seed: value '0x10' is not a non-negative integer \\(allowed: .0, 2.64\\)\\)\n"
+                  --seed 0x10)
+# Scenario values: a number is read from the text written in the file by the same rule; a value of
+# another TOML type is refused with its type, in the command line's words.
+springs_bad_scenario(string_for_integer ex3_micro "key 'rows': value '.4.' \\(a string\\) is not an integer ${ROWS}"
+                     "rows = \"4\"\n")
+springs_bad_scenario(float_for_integer ex3_micro "key 'rows': value '4.5' is not an integer ${ROWS}" "rows = 4.5\n")
+springs_bad_scenario(array_for_integer ex3_micro "key 'rows': value '\\[4\\]' \\(an array\\) is not an integer ${ROWS}"
+                     "rows = [4]\n")
+springs_bad_scenario(table_for_integer ex3_micro "key 'rows': value '{n = 4}' \\(a table\\) is not an integer ${ROWS}"
+                     "rows = {n = 4}\n")
+springs_bad_scenario(bool_for_integer ex3_micro "key 'rows': value 'true' \\(a boolean\\) is not an integer ${ROWS}"
+                     "rows = true\n")
+springs_bad_scenario(date_for_integer ex3_micro "key 'rows': value '2024-01-01' \\(a date\\) is not an integer ${ROWS}"
+                     "rows = 2024-01-01\n")
+springs_bad_scenario(hex_integer ex3_micro "key 'rows': value '0x10' is not an integer ${ROWS}" "rows = 0x10\n")
+springs_bad_scenario(hex_real ex3_micro "key 'ks': value '0x10' is not a number ${POSITIVE}\n" "ks = 0x10\n")
+springs_bad_scenario(string_for_real ex3_micro "key 'ks': value '.150.' \\(a string\\) is not a number ${POSITIVE}\n"
+                     "ks = \"150\"\n")
+springs_bad_scenario(blank_size ex3_micro "key 'size': value ' 64x64' is not a size" "size = \" 64x64\"\n")
 
 # Too few steps to answer the question, or so many they overflow.
 springs_bad_input(one_step ex1_random "option --steps: value 1 is not allowed \\(allowed: \\[2, 1e\\+09\\]\\)" --steps 1)
