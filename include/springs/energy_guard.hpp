@@ -24,12 +24,12 @@ namespace springs {
 /// from counting as growth), or once E_tot is not finite.
 class EnergyGuard {
  public:
+  /// `context` says the step, its stability limit and what the scene has, for the message.
+  EnergyGuard(const Energies& initial, const BlowUpContext& context, double growth_limit = 10.0)
+      : initial_(initial.total()), scale_(magnitude(initial)), context_(context), growth_limit_(growth_limit) {}
+  /// A guard for a scene of unknown content (every cause may be named).
   EnergyGuard(const Energies& initial, double dt, double stability_limit, double growth_limit = 10.0)
-      : initial_(initial.total()),
-        scale_(magnitude(initial)),
-        dt_(dt),
-        stability_limit_(stability_limit),
-        growth_limit_(growth_limit) {}
+      : EnergyGuard(initial, BlowUpContext{dt, stability_limit}, growth_limit) {}
 
   /// Adds `work` [energy] to the bound W(t) on the work driving forces have done.
   void add_driving_work(double work) { driving_work_ += work; }
@@ -43,7 +43,7 @@ class EnergyGuard {
     msg << "runaway energy at step " << step << " (t = " << time << "): total energy " << e.total() << " against "
         << initial_ << " at the start";
     if (driving_work_ > 0.0) msg << " plus at most " << driving_work_ << " done by the driving force";
-    msg << "; likely cause: " << blow_up_cause(dt_, stability_limit_);
+    msg << "; likely cause: " << blow_up_cause(context_);
     throw SimulationError(step, time, -1, msg.str());
   }
 
@@ -52,8 +52,7 @@ class EnergyGuard {
 
   double initial_;
   double scale_;
-  double dt_;
-  double stability_limit_;
+  BlowUpContext context_;
   double growth_limit_;
   double driving_work_ = 0.0;
 };

@@ -8,11 +8,15 @@
 #include <springs/interrupt.hpp>
 #include <springs/particle_system.hpp>
 #include <springs/simulation_error.hpp>
+#include <springs/spring_list.hpp>
 
 #include <cmath>
+#include <cstddef>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <type_traits>
 #include <utility>
 
@@ -22,7 +26,9 @@ struct RunSettings {
   double dt = 1e-3;              ///< time step [time]
   long steps = 1000;             ///< number of steps to take
   long sample_every = 1;         ///< call the observer every this many steps (and at the end)
-  double stability_limit = 0.0;  ///< estimated largest stable dt [time], for error messages; 0 = unknown
+  /// The integrator's estimated largest stable dt for the scene [time], for error messages
+  /// (stable_time_step): 0 = unstable at every dt, infinity = stable at every dt, NaN = not estimated.
+  double stability_limit = std::numeric_limits<double>::quiet_NaN();
   long energy_check_every = 64;  ///< EnergyGuard check every this many steps (and at the last); 0 = never
   double energy_growth_limit = 10.0;  ///< EnergyGuard's growth_limit [1]
 };
@@ -50,13 +56,53 @@ struct RunResult {
 
 /// Throws SimulationError if any position or velocity is NaN or infinite.
 template <int Dim>
-void check_finite(const ParticleSystem<Dim>& s, long step, double time, double dt, double stability_limit) {
+void check_finite(const ParticleSystem<Dim>& s, long step, double time, const BlowUpContext& context) {
   const Index bad = s.first_non_finite();
   if (bad < 0) return;
   std::ostringstream msg;
   msg << "non-finite state at step " << step << " (t = " << time << "), particle " << bad << ": x = ("
-      << s.x.row(bad) << "), v = (" << s.v.row(bad) << "); likely cause: " << blow_up_cause(dt, stability_limit);
+      << s.x.row(bad) << "), v = (" << s.v.row(bad) << "); likely cause: " << blow_up_cause(context);
   throw SimulationError(step, time, bad, msg.str());
+}
+
+namespace detail {
+/// Whether a force term holds springs: a member `springs` that is a SpringList, or a ForceSet
+/// with such a term.
+template <class F, class = void>
+struct holds_springs : std::false_type {};
+template <class F>
+struct holds_springs<F, std::enable_if_t<std::is_same_v<std::decay_t<decltype(std::declval<const F&>().springs)>, SpringList>>>
+    : std::true_type {};
+
+template <class F>
+Index term_spring_count(const F& term) {
+  if constexpr (holds_springs<F>::value) {
+    return term.springs.size();
+  } else {
+    return 0;
+  }
+}
+template <class... Terms>
+Index term_spring_count(const ForceSet<Terms...>& set) {
+  Index count = 0;
+  std::apply([&](const auto&... term) { ((count += term_spring_count(term)), ...); }, set.terms);
+  return count;
+}
+
+/// The number of collider types of a model (0 without a `colliders` ColliderSet).
+template <class M, class = void>
+struct collider_types : std::integral_constant<std::size_t, 0> {};
+template <class M>
+struct collider_types<M, std::void_t<decltype(std::declval<const M&>().colliders.members)>>
+    : std::integral_constant<std::size_t, std::tuple_size_v<decltype(std::declval<const M&>().colliders.members)>> {};
+}  // namespace detail
+
+/// What a blow-up of `model` at step dt is told from (BlowUpContext): the limit, and whether the
+/// model has springs and colliders.
+template <class M>
+BlowUpContext blow_up_context(const M& model, double dt, double stability_limit) {
+  return BlowUpContext{dt, stability_limit, detail::term_spring_count(model.forces) > 0,
+                       detail::collider_types<M>::value > 0};
 }
 
 namespace detail {
@@ -83,15 +129,16 @@ RunResult run(M& model, I& integrator, const RunSettings& settings, Observer&& o
   RunResult result;
   const double dt = settings.dt;
   integrator.start(model, dt);
-  check_finite(model.system, 0, 0.0, dt, settings.stability_limit);
+  const BlowUpContext context = blow_up_context(model, dt, settings.stability_limit);
+  check_finite(model.system, 0, 0.0, context);
   constexpr bool guarded = detail::has_energies<M>::value;
   const long check_every = settings.energy_check_every;
   const double driving_force = term_driving_force_bound(model.forces);
-  EnergyGuard guard(Energies{}, dt, settings.stability_limit, settings.energy_growth_limit);
+  EnergyGuard guard(Energies{}, context, settings.energy_growth_limit);
   double last_check_time = 0.0;
   if constexpr (guarded) {
     if (check_every > 0) {
-      guard = EnergyGuard(model.energies(model.system.v), dt, settings.stability_limit, settings.energy_growth_limit);
+      guard = EnergyGuard(model.energies(model.system.v), context, settings.energy_growth_limit);
       guard.check(0, 0.0, model.energies(model.system.v));
     }
   }
@@ -116,7 +163,7 @@ RunResult run(M& model, I& integrator, const RunSettings& settings, Observer&& o
   for (long n = 1; n <= settings.steps; ++n) {
     integrator.step(model, dt);
     const double t = static_cast<double>(n) * dt;
-    check_finite(model.system, n, t, dt, settings.stability_limit);
+    check_finite(model.system, n, t, context);
     check_energy(n, t);
     result.steps = n;
     result.time = t;

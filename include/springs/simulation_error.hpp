@@ -4,6 +4,8 @@
 
 #include <springs/types.hpp>
 
+#include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -26,19 +28,46 @@ class SimulationError : public std::runtime_error {
   Index particle_;
 };
 
-/// The likely cause of a blow-up at time step dt, for messages.
-inline std::string blow_up_cause(double dt, double stability_limit) {
+/// What the likely cause of a blow-up is told from: the step, the integrator's stability limit
+/// for the scene, and what the scene has (a cause is named only where the scene has it).
+struct BlowUpContext {
+  double dt = 0.0;  ///< the step integrated with [time]
+  /// The integrator's estimated largest stable dt for the scene [time] (stable_time_step): 0 =
+  /// unstable at every dt, infinity = stable at every dt, NaN = not estimated.
+  double stability_limit = std::numeric_limits<double>::quiet_NaN();
+  bool springs = true;    ///< the scene has springs
+  bool colliders = true;  ///< the scene has colliders
+};
+
+/// The likely cause of a blow-up, for messages: a step at or above the limit; an integrator
+/// unstable at every step; or, with the step below the limit (estimated for small motions about
+/// the start), the scene's own ways of blowing up.
+inline std::string blow_up_cause(const BlowUpContext& c) {
   std::ostringstream msg;
-  if (stability_limit > 0.0 && dt > stability_limit) {
-    msg << "dt = " << dt << " is above the estimated stability limit " << stability_limit
-        << "; use a smaller --dt (or --dt auto)";
-  } else if (stability_limit > 0.0) {
-    msg << "dt = " << dt << " is below the estimated stability limit " << stability_limit
-        << ", so look for a spring of zero length, a collision pushing particles too far, or a force "
-           "that grows without bound";
-  } else {
-    msg << "most often dt is above the stability limit; try a smaller --dt";
+  if (std::isnan(c.stability_limit)) {
+    msg << "no stability limit was estimated for this run; most often dt = " << c.dt
+        << " is too large: try a smaller --dt";
+    return msg.str();
   }
+  if (c.stability_limit == 0.0) {
+    msg << "the integrator is unstable at every dt for this scene (estimated stability limit 0): choose another "
+           "--integrator";
+    return msg.str();
+  }
+  if (!(c.dt < c.stability_limit)) {
+    msg << "dt = " << c.dt << " is " << (c.dt > c.stability_limit ? "above" : "at") << " the estimated stability limit "
+        << c.stability_limit << "; use a smaller --dt (or --dt auto)";
+    return msg.str();
+  }
+  if (std::isinf(c.stability_limit)) {
+    msg << "the integrator is stable at every dt for this scene";
+  } else {
+    msg << "dt = " << c.dt << " is below the estimated stability limit " << c.stability_limit;
+  }
+  msg << " (estimated for small motions about the start), so look for ";
+  if (c.springs) msg << "a spring shrunk to zero length, ";
+  if (c.colliders) msg << "a collision pushing particles too far, ";
+  msg << (c.springs || c.colliders ? "or " : "") << "a force that grows without bound, or try a smaller --dt";
   return msg.str();
 }
 

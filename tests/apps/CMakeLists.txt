@@ -321,6 +321,19 @@ springs_app_test(NAME runaway.ex4_part_b_forced APP ex4_macro
   ARGS --part b --dt 0.006 --substeps 1 --force --circles 200 EXPECT_CODE 3
   STDERR_REGEX "runaway energy at step [0-9]+ .*above the estimated stability limit"
   CHECKS "s['status'] == 'failed'" "s['failed_part'] == 'b'")
+# The likely cause names the step against the limit, and only what the scene has: above the limit
+# in a scene with springs (ex2) and in one without (ex1, whose drag 10 puts leap-frog's limit at
+# 2 m/c = 0.2), and an integrator with no stable step (euler on an undamped spring).
+springs_app_test(NAME runaway.ex2_above_limit APP ex2_spring ARGS --part a --dt 0.5 --force EXPECT_CODE 3
+  STDERR_REGEX "runaway energy at step [1-9][0-9]* \\(t = [0-9.e+]+\\): total energy [^;]*; likely cause: dt = 0.5 is above the estimated stability limit 0.447214; use a smaller --dt \\(or --dt auto\\)\n"
+  CHECKS "s['status'] == 'failed'")
+springs_app_test(NAME runaway.ex1_above_limit APP ex1_random ARGS --dt 10 --drag 10 --force EXPECT_CODE 3
+  STDERR_REGEX "runaway energy at step [1-9][0-9]* \\(t = [0-9.e+]+\\): total energy [^;]* done by the driving force; likely cause: dt = 10 is above the estimated stability limit 0.2; use a smaller --dt \\(or --dt auto\\)\n"
+  CHECKS "s['status'] == 'failed'")
+springs_app_test(NAME runaway.ex2_euler_unstable APP ex2_spring ARGS --part a --integrator euler --dt 0.1 --t-end 50 --force
+  EXPECT_CODE 3
+  STDERR_REGEX "runaway energy at step [1-9][0-9]* \\(t = [0-9.e+]+\\): total energy [^;]*; likely cause: the integrator is unstable at every dt for this scene \\(estimated stability limit 0\\): choose another --integrator\n"
+  CHECKS "s['status'] == 'failed'")
 # Signals: SIGTERM and SIGHUP end a run like Ctrl-C, with exit 128 + signal and a summary saying so.
 add_test(NAME app.signals COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_signals.sh $<TARGET_FILE:ex1_random>
          ${CMAKE_CURRENT_BINARY_DIR}/signals ${Python3_EXECUTABLE})
