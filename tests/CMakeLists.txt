@@ -15,6 +15,13 @@ foreach(folder ${springs_test_folders})
   file(GLOB folder_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/test_*.cpp)
   list(APPEND springs_test_sources ${folder_sources})
 endforeach()
+# A test file at the top of tests/ or in a folder not listed would never be built: refuse it.
+file(GLOB springs_stray_tests RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+if(springs_stray_tests)
+  message(FATAL_ERROR "tests/: ${springs_stray_tests} is outside the test folders "
+                      "(${springs_test_folders}); move it into the folder of what it tests")
+endif()
 add_executable(springs_tests main.cpp ${springs_test_sources})
 target_include_directories(springs_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # "support/..."
 target_link_libraries(springs_tests PRIVATE springs::springs Catch2::Catch2)
