@@ -1,13 +1,7 @@
 # Installs springs into a scratch prefix, then configures, builds and runs tests/consumer
 # against it: proof that find_package(springs CONFIG REQUIRED) works for other projects.
 file(REMOVE_RECURSE "${WORK_DIR}")
-function(step)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}${err}")
-  endif()
-  message("${out}")
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/../support/step.cmake)
 step(${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR}/springs-build -G ${GENERATOR}
      -DSPRINGS_BUILD_APPS=OFF -DSPRINGS_BUILD_TESTS=OFF -DSPRINGS_BUILD_BENCHMARKS=OFF -DSPRINGS_RENDER=OFF
      -DCMAKE_INSTALL_PREFIX=${WORK_DIR}/prefix)
