@@ -48,3 +48,11 @@ add_test(NAME package.find_package_consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
     -DGENERATOR=${CMAKE_GENERATOR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+
+# The examples of the docs, built against this build as installed (cmake --install).
+if(SPRINGS_INSTALL)
+  add_subdirectory(examples)
+endif()
+
+# The documentation's links, code samples, quick-start commands and words.
+add_subdirectory(docs)
