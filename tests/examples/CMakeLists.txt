@@ -12,6 +12,7 @@ set_tests_properties(examples.install_and_build PROPERTIES FIXTURES_SETUP spring
 file(GLOB springs_example_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*.cpp)
 foreach(source ${springs_example_sources})
   get_filename_component(example ${source} NAME_WE)
-  add_test(NAME examples.${example} COMMAND ${springs_examples_work}/build/${example})
+  # run from its build folder through cmake -E chdir: the file exists only once the setup test has run
+  add_test(NAME examples.${example} COMMAND ${CMAKE_COMMAND} -E chdir ${springs_examples_work}/build ./${example})
   set_tests_properties(examples.${example} PROPERTIES FIXTURES_REQUIRED springs_examples TIMEOUT 300)
 endforeach()

@@ -26,5 +26,5 @@ endif()
 
 step(${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples" -B "${WORK_DIR}/build" -G "${GENERATOR}"
      "-DCMAKE_PREFIX_PATH=${prefix}")
-step(${CMAKE_COMMAND} --build "${WORK_DIR}/build")
+step(${CMAKE_COMMAND} --build "${WORK_DIR}/build" --parallel 2)
 message("installed springs ${VERSION} into ${prefix} and built examples/ against it")
