@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Checks the documentation of the repository at ROOT: README.md and docs/**/*.md.
+"""Checks the documentation of the repository at ROOT: README.md, CONTRIBUTING.md, docs/**/*.md.
 
 Usage: check_docs.py CHECK ROOT, CHECK one of
   links     every relative link and image resolves to an existing file, and every #anchor to a
@@ -30,8 +30,8 @@ WORDS = [
 
 
 def pages(root):
-    """README.md and every docs/**/*.md, as paths relative to root."""
-    found = ["README.md"]
+    """README.md, CONTRIBUTING.md and every docs/**/*.md, as paths relative to root."""
+    found = ["README.md", "CONTRIBUTING.md"]
     for folder, _, files in os.walk(os.path.join(root, "docs")):
         for name in sorted(files):
             if name.endswith(".md"):
