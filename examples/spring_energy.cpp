@@ -18,7 +18,7 @@ int main() {
     worst = std::max(worst, std::abs(model.energies(v).total() - e0) / e0);  // v at the instant of x
     return true;
   });
-  // Leap-frog keeps v^2 + omega^2 r^2 (1 - (omega dt)^2 / 4) of a linear spring constant, so a
+  // For a linear spring leap-frog keeps v^2 + omega^2 r^2 (1 - (omega dt)^2 / 4) constant, so a
   // spring released at rest loses at most (omega dt)^2 / 4 of its energy, and gets it back.
   const double bound = std::pow(springs::scenes::two_body_omega(spring) * settings.dt, 2) / 4;
   std::printf("springs %s: largest relative energy change %.6g, bound %.6g\n", springs::version, worst, bound);
