@@ -1,8 +1,10 @@
 #pragma once
 /// \file circle_surface.hpp
 /// CircleSurface: the rough surface of exercises 3 and 4, a row of rigid circles along x
-/// (figure 7), with the elastic reflection of sections 3.9.4-3.9.5.
+/// (figure 7), with the elastic reflection of sections 3.9.4-3.9.5 under a chosen contact rule.
 
+#include <springs/colliders/contact_rule.hpp>
+#include <springs/colliders/rigid_contact.hpp>
 #include <springs/particle_system.hpp>
 #include <springs/random.hpp>
 #include <springs/types.hpp>
@@ -12,6 +14,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace springs {
@@ -36,20 +39,22 @@ struct CircleSurfaceDefinition {
   double height = 0.0;      ///< y of every centre [length]
   double first_x = 0.0;     ///< x of the first centre [length]
   std::uint64_t seed = 1;   ///< seed of the gaps (springs::Random: the same numbers on every platform)
+  ContactRule contact = ContactRule::mirror;  ///< how a particle's contact is resolved (contact_rule.hpp)
 };
 
 /// C rigid circles of radius R with centres (centre_x[k], centre_y), centre_x sorted. In 3D the
 /// circles are cylinders along z: only the x and y components take part in a contact.
 ///
-/// Contact (sections 3.9.4-3.9.5): a particle at x_a with dr = x_a - c, |dr| < R is inside.
-/// With the normal n = dr/|dr|:
+/// Contact (sections 3.9.4-3.9.5), by `rule` (contact_rule.hpp; the rules are written once for
+/// every floor of rigid balls in rigid_contact.hpp). The mirror, the default: a particle at x_a
+/// with dr = x_a - c, |dr| < R is inside. With the normal n = dr/|dr|:
 ///   v_new = v - 2 (v . n) n        if v . n < 0 (moving inward; speed unchanged),
 ///   x_new = x_a + 2 (R - |dr|) n   (mirrored out: as far outside as it was inside),
 /// so a collision that happened between two steps is undone. A particle already moving outward
 /// keeps its velocity and is only moved out. Where two circles overlap the mirrored particle can
 /// land inside the neighbour; up to max_passes deepest-first passes resolve that, and a particle
 /// still inside after them is lifted straight up onto the top of the union of the circles. So
-/// after apply() no particle is inside a circle.
+/// after apply() no particle is inside a circle, under every rule.
 ///
 /// With leap-frog the velocity changed is V^{n+1/2} (system.v between the drift and the next
 /// kick); the position is X^{n+1}.
@@ -57,18 +62,21 @@ struct CircleSurfaceDefinition {
 /// The circles near a particle are found by binary search on centre_x for |c_x - x| < R:
 /// O(log C) plus the few candidates. The collider counts the reflections and sums the impulse
 /// it gives, J = sum m (v_new - v), without allocating.
-struct CircleSurface {
+struct CircleSurface : RigidBallContacts<CircleSurface> {
   static constexpr int max_passes = 4;
 
   std::vector<double> centre_x;  ///< x of each centre, ascending [length]
   double centre_y = 0.0;         ///< y of every centre [length]
   double radius = 1.0;           ///< R [length]
+  ContactRule rule = ContactRule::mirror;  ///< how a contact is resolved (contact_rule.hpp)
 
   long contacts = 0;                      ///< reflections since the last reset_counters()
+  long fallbacks = 0;                     ///< contacts the rule left to the mirror (past contact_cap) since the reset
   Vector2 impulse = Vector2::Zero();      ///< J = sum m delta v since the last reset [mass length/time]
 
   void reset_counters() {
     contacts = 0;
+    fallbacks = 0;
     impulse.setZero();
   }
 
@@ -78,12 +86,14 @@ struct CircleSurface {
   /// y of the circle tops, the highest points of the surface [length].
   double top() const { return centre_y + radius; }
 
-  /// The circles whose centre is within R of x along x, as [begin, end) into centre_x.
-  std::pair<Index, Index> candidates(double x) const {
-    const auto lo = std::lower_bound(centre_x.begin(), centre_x.end(), x - radius);
-    const auto hi = std::upper_bound(lo, centre_x.end(), x + radius);
-    return {static_cast<Index>(lo - centre_x.begin()), static_cast<Index>(hi - centre_x.begin())};
+  /// The circles whose centre lies in [lo - R, hi + R] along x, as [begin, end) into centre_x.
+  std::pair<Index, Index> candidates(double lo, double hi) const {
+    const auto first = std::lower_bound(centre_x.begin(), centre_x.end(), lo - radius);
+    const auto last = std::upper_bound(first, centre_x.end(), hi + radius);
+    return {static_cast<Index>(first - centre_x.begin()), static_cast<Index>(last - centre_x.begin())};
   }
+  /// The circles whose centre is within R of x along x.
+  std::pair<Index, Index> candidates(double x) const { return candidates(x, x); }
 
   /// The circle that (x, y) is deepest inside (smallest distance to the centre, < R), or -1.
   Index deepest_circle(double x, double y) const {
@@ -104,24 +114,39 @@ struct CircleSurface {
 
   bool is_inside(double x, double y) const { return deepest_circle(x, y) >= 0; }
 
+  // The geometry the rules of RigidBallContacts use.
   template <int Dim>
-  void apply(ParticleSystem<Dim>& s, double /*dt*/) {
-    for (Index i = 0; i < s.size(); ++i) apply_particle(s, i);
+  bool inside(const Vector<Dim>& p) const {
+    return is_inside(p[0], p[1]);
+  }
+  /// p - c_k in the x-y plane (z, along the cylinders, is 0).
+  template <int Dim>
+  Vector<Dim> offset(const Vector<Dim>& p, Index k) const {
+    Vector<Dim> d = Vector<Dim>::Zero();
+    d[0] = p[0] - centre_x[static_cast<std::size_t>(k)];
+    d[1] = p[1] - centre_y;
+    return d;
+  }
+  template <int Dim>
+  Vector<Dim> in_plane(const Vector<Dim>& v) const {
+    Vector<Dim> w = Vector<Dim>::Zero();
+    w.template head<2>() = v.template head<2>();
+    return w;
+  }
+  template <int Dim, class Visit>
+  void for_each_near(const Vector<Dim>& a, const Vector<Dim>& b, Visit&& visit) const {
+    const auto [begin, end] = candidates(std::min(a[0], b[0]), std::max(a[0], b[0]));
+    for (Index k = begin; k < end; ++k) visit(k);
+  }
+  template <int Dim>
+  void add_impulse(const Vector<Dim>& j) {
+    impulse += j.template head<2>();
   }
 
-  /// The contact of particle i alone: reads and changes only its x and v (and the counters), so
-  /// a fused step may run it per particle, in index order, right after that particle's drift
-  /// (SpringForce::fused_leapfrog_step) with the same result as apply().
+  /// The mirror rule for particle i below the circle tops, out of line (the test above the tops
+  /// is the common case): deepest circle first, up to max_passes, then the lift.
   template <int Dim>
-  void apply_particle(ParticleSystem<Dim>& s, Index i) {
-    if (s.x(i, 1) >= top() || s.is_fixed(i)) return;  // above every circle: no contact possible
-    near_surface(s, i);
-  }
-
- private:
-  /// apply_particle below the circle tops, out of line: the test above is the common case.
-  template <int Dim>
-  [[gnu::noinline]] void near_surface(ParticleSystem<Dim>& s, Index i) {
+  [[gnu::noinline]] void mirror_near(ParticleSystem<Dim>& s, Index i) {
     bool inside = false;
     for (int pass = 0; pass < max_passes; ++pass) {
       const Index k = deepest_circle(s.x(i, 0), s.x(i, 1));
@@ -132,6 +157,7 @@ struct CircleSurface {
     if (inside && is_inside(s.x(i, 0), s.x(i, 1))) lift_onto_surface(s, i);
   }
 
+ private:
   template <int Dim>
   void resolve(ParticleSystem<Dim>& s, Index i, Index k) {
     const double dx = s.x(i, 0) - centre_x[static_cast<std::size_t>(k)];
@@ -203,6 +229,7 @@ inline CircleSurface make_circle_surface(const CircleSurfaceDefinition& d) {
   CircleSurface surface;
   surface.radius = d.radius;
   surface.centre_y = d.height;
+  surface.rule = d.contact;
   Random random(d.seed);
   surface.centre_x = jittered_row(d.count, d.first_x, d.radius, d.pitch, d.noise, d.layout, random);
   return surface;

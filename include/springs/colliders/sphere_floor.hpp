@@ -5,6 +5,8 @@
 /// reflection of sections 3.9.4-3.9.5 and O(1) candidate look-up from a cell grid.
 
 #include <springs/colliders/circle_surface.hpp>
+#include <springs/colliders/contact_rule.hpp>
+#include <springs/colliders/rigid_contact.hpp>
 #include <springs/particle_system.hpp>
 #include <springs/random.hpp>
 #include <springs/types.hpp>
@@ -19,27 +21,30 @@ namespace springs {
 
 /// Nx x Nz rigid spheres with centres (centre_x[k], centre_y, centre_z[k]); "up" is +y.
 ///
-/// Contact, as for CircleSurface but with the 3D normal: a particle at x_a with dr = x_a - c,
-/// |dr| < R is inside; with n = dr/|dr|
+/// Contact by `rule`, as for CircleSurface but with the 3D normal. The mirror, the default: a
+/// particle at x_a with dr = x_a - c, |dr| < R is inside; with n = dr/|dr|
 ///   v_new = v - 2 (v . n) n        if v . n < 0 (speed unchanged),
 ///   x_new = x_a + 2 (R - |dr|) n   (mirrored out),
 /// deepest sphere first, up to max_passes passes; a particle still inside after them (possible
 /// where spheres overlap) is lifted straight up onto the top of their union, so after apply() no
-/// particle is inside a sphere. Counts the reflections and sums the impulse J = sum m (v_new - v).
+/// particle is inside a sphere (under every rule). Counts the reflections and sums the impulse
+/// J = sum m (v_new - v).
 ///
 /// Look-up: the centres are binned into square cells of side R in the x-z plane (compressed
 /// rows: cell_start, cell_items). A sphere within R of a point has its centre in the point's cell
 /// or one of the 8 around it, so a query visits 9 cells holding about 9/pitch^2 centres, however
 /// large the floor (for any layout: the bins come from the actual centres).
-struct SphereFloor {
+struct SphereFloor : RigidBallContacts<SphereFloor> {
   static constexpr int max_passes = 4;
 
   std::vector<double> centre_x, centre_z;  ///< in-plane coordinates of each centre [length]
   double centre_y = 0.0;                   ///< height of every centre [length]
   double radius = 1.0;                     ///< R [length]
   long count_x = 0, count_z = 0;           ///< grid size
+  ContactRule rule = ContactRule::mirror;  ///< how a contact is resolved (contact_rule.hpp)
 
   long contacts = 0;                  ///< reflections since the last reset_counters()
+  long fallbacks = 0;                 ///< contacts the rule left to the mirror (past contact_cap) since the reset
   Vector3 impulse = Vector3::Zero();  ///< J = sum m delta v since the last reset [mass length/time]
 
   // The cell grid (built by build_cells()).
@@ -52,6 +57,7 @@ struct SphereFloor {
 
   void reset_counters() {
     contacts = 0;
+    fallbacks = 0;
     impulse.setZero();
   }
 
@@ -87,9 +93,16 @@ struct SphereFloor {
   template <class Visit>
   void for_each_candidate(double x, double z, Visit&& visit) const {
     const long ix = cell_of(x, min_x, cells_x), iz = cell_of(z, min_z, cells_z);
-    // A point more than a cell outside the grid has no candidates (cell_of clamps it to -2 or n + 1).
-    for (long jz = std::max(0L, iz - 1); jz <= std::min(cells_z - 1, iz + 1); ++jz) {
-      for (long jx = std::max(0L, ix - 1); jx <= std::min(cells_x - 1, ix + 1); ++jx) {
+    for_each_in_cells(ix - 1, ix + 1, iz - 1, iz + 1, visit);
+  }
+
+  /// Calls visit(k) for every sphere k whose centre lies in the cells [ix0, ix1] x [iz0, iz1],
+  /// clipped to the grid (a point more than a cell outside it has no candidates: cell_of clamps
+  /// it to -2 or n + 1).
+  template <class Visit>
+  void for_each_in_cells(long ix0, long ix1, long iz0, long iz1, Visit&& visit) const {
+    for (long jz = std::max(0L, iz0); jz <= std::min(cells_z - 1, iz1); ++jz) {
+      for (long jx = std::max(0L, ix0); jx <= std::min(cells_x - 1, ix1); ++jx) {
         const std::size_t c = static_cast<std::size_t>(jx + cells_x * jz);
         for (Index p = cell_start[c]; p < cell_start[c + 1]; ++p) visit(cell_items[static_cast<std::size_t>(p)]);
       }
@@ -114,21 +127,38 @@ struct SphereFloor {
 
   bool is_inside(double x, double y, double z) const { return deepest_sphere(x, y, z) >= 0; }
 
-  void apply(ParticleSystem<3>& s, double /*dt*/) {
-    for (Index i = 0; i < s.size(); ++i) apply_particle(s, i);
+  // The geometry the rules of RigidBallContacts use.
+  template <int Dim>
+  bool inside(const Vector<Dim>& p) const {
+    return is_inside(p[0], p[1], p[2]);
+  }
+  template <int Dim>
+  Vector<Dim> offset(const Vector<Dim>& p, Index k) const {
+    const std::size_t kk = static_cast<std::size_t>(k);
+    return Vector<Dim>(p[0] - centre_x[kk], p[1] - centre_y, p[2] - centre_z[kk]);
+  }
+  template <int Dim>
+  Vector<Dim> in_plane(const Vector<Dim>& v) const {
+    return v;
+  }
+  /// The spheres whose centre lies in the cells over [lo - R, hi + R] in x and z of the segment.
+  template <int Dim, class Visit>
+  void for_each_near(const Vector<Dim>& a, const Vector<Dim>& b, Visit&& visit) const {
+    for_each_in_cells(cell_of(std::min(a[0], b[0]) - radius, min_x, cells_x),
+                      cell_of(std::max(a[0], b[0]) + radius, min_x, cells_x),
+                      cell_of(std::min(a[2], b[2]) - radius, min_z, cells_z),
+                      cell_of(std::max(a[2], b[2]) + radius, min_z, cells_z), visit);
+  }
+  template <int Dim>
+  void add_impulse(const Vector<Dim>& j) {
+    impulse += j;
   }
 
-  /// The contact of particle i alone: reads and changes only its x and v (and the counters), so
-  /// a fused step may run it per particle, in index order, right after that particle's drift
-  /// (SpringForce::fused_leapfrog_step) with the same result as apply().
-  void apply_particle(ParticleSystem<3>& s, Index i) {
-    if (s.x(i, 1) >= top() || s.is_fixed(i)) return;  // above every sphere: no contact possible
-    near_floor(s, i);
-  }
-
- private:
-  /// apply_particle below the sphere tops, out of line: the test above is the common case.
-  [[gnu::noinline]] void near_floor(ParticleSystem<3>& s, Index i) {
+  /// The mirror rule for particle i below the sphere tops, out of line (the test above the tops
+  /// is the common case): deepest sphere first, up to max_passes, then the lift.
+  template <int Dim>
+  [[gnu::noinline]] void mirror_near(ParticleSystem<Dim>& s, Index i) {
+    static_assert(Dim == 3, "a sphere floor is 3D");
     bool inside = false;
     for (int pass = 0; pass < max_passes; ++pass) {
       const Index k = deepest_sphere(s.x(i, 0), s.x(i, 1), s.x(i, 2));
@@ -139,6 +169,7 @@ struct SphereFloor {
     if (inside && is_inside(s.x(i, 0), s.x(i, 1), s.x(i, 2))) lift_onto_floor(s, i);
   }
 
+ private:
   /// Cell index of coordinate u along an axis starting at lo with n cells, clamped to [-2, n + 1]
   /// (so that far-away points, even infinite ones, give an index without overflow).
   long cell_of(double u, double lo, long n) const {
@@ -188,6 +219,7 @@ inline SphereFloor make_sphere_floor(const CircleSurfaceDefinition& d, long coun
   SphereFloor f;
   f.radius = d.radius;
   f.centre_y = d.height;
+  f.rule = d.contact;
   f.count_x = d.count;
   f.count_z = count_z;
   const std::size_t n = static_cast<std::size_t>(d.count * count_z);

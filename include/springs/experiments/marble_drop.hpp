@@ -187,6 +187,7 @@ inline MarbleDropScene make_marble_drop(const scenes::NetDefinition& d, const Ma
   contact.marble = sc.net.marble;
   contact.radius = d.marble_radius;
   contact.restitution = d.restitution;
+  contact.rule = d.contact;
   contact.grid = sc.net.grid;
   contact.margin = settings.margin > 0.0 ? settings.margin : 3.0 * d.spacing;
   SpringForce springs;

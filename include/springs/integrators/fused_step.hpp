@@ -15,14 +15,14 @@
 
 namespace springs::detail {
 
-/// Whether collider C has a per-particle contact, c.apply_particle(system, i), that touches
-/// particle i alone (CircleSurface, SphereFloor): then the fused step can run it right after
-/// that particle's drift.
+/// Whether collider C has a per-particle contact, c.apply_particle(system, i, dt), that touches
+/// particle i alone (CircleSurface, SphereFloor, under the mirror and time-of-impact rules): then
+/// the fused step can run it right after that particle's drift.
 template <class C, int Dim, class = void>
 struct HasParticleContact : std::false_type {};
 template <class C, int Dim>
 struct HasParticleContact<C, Dim,
-                          std::void_t<decltype(std::declval<C&>().apply_particle(std::declval<ParticleSystem<Dim>&>(), Index{}))>>
+                          std::void_t<decltype(std::declval<C&>().apply_particle(std::declval<ParticleSystem<Dim>&>(), Index{}, 0.0))>>
     : std::true_type {};
 
 /// Any other model: no fused step (LeapFrog runs its passes one after the other).
@@ -55,7 +55,7 @@ struct FusedSpringStep {
       } else {
         auto contact = [&](Index p0, Index p1) {
           for (Index i = p0; i < p1; ++i) {
-            std::apply([&](auto&... c) { (c.apply_particle(s, i), ...); }, m.colliders.members);
+            std::apply([&](auto&... c) { (c.apply_particle(s, i, dt), ...); }, m.colliders.members);
           }
         };
         return springs.template fused_leapfrog_step<with_gravity>(s, dt, g, contact);

@@ -3,6 +3,7 @@
 /// The leap-frog integrator of the exercise, Eqs. (32)-(33).
 
 #include <springs/integrators/fused_step.hpp>
+#include <springs/integrators/split_step.hpp>
 #include <springs/particle_system.hpp>
 
 namespace springs {
@@ -33,11 +34,18 @@ struct LeapFrog {
     s.v.noalias() -= (0.5 * dt) * (s.inverse_mass.asDiagonal() * s.f);
   }
 
-  /// A model of springs (and gravity), without colliders or with per-particle ones (CircleSurface,
-  /// SphereFloor), whose springs take the diagonal kernel steps in one fused sweep
-  /// (detail::FusedLeapFrog); the same bits as the passes below.
+  /// A model whose colliders' rule is split-step takes the step split at its contacts
+  /// (detail::split_leapfrog_step). A model of springs (and gravity), without colliders or with
+  /// per-particle ones (CircleSurface, SphereFloor), whose springs take the diagonal kernel steps
+  /// in one fused sweep (detail::FusedLeapFrog); the same bits as the passes below.
   template <class M>
   void step(M& model, double dt) {
+    if constexpr (detail::SplitsSteps<M>::value) {
+      if (model.colliders.template splits_steps<M::dimension>()) {
+        detail::split_leapfrog_step(model, dt);
+        return;
+      }
+    }
     if constexpr (detail::FusedLeapFrog<M>::applies) {
       if (detail::FusedLeapFrog<M>::step(model, dt)) return;
     }

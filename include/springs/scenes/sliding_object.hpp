@@ -42,6 +42,7 @@ struct SlidingObjectDefinition {
   double spin = 0.0;           ///< initial angular velocity about the horizontal axis across the direction [1/time]
   double clearance = 1e-3;     ///< gap between the bottom layer and the floor tops at t = 0 [length]
   double drop_height = 0.0;    ///< extra height above the clearance, to drop the object (4c) [length]
+  double start_x = std::numeric_limits<double>::quiet_NaN();  ///< x of the object's rear-centre point (2D: particle 0) at t = 0 [length]; NaN: as far back as the floor allows
 };
 
 template <int Dim, class Floor>
@@ -103,7 +104,8 @@ Vector<Dim> slide_direction(double degrees) {
 /// slide direction e, its depth along e_perp = e_y x e (3D), its bottom layer clearance +
 /// drop_height above the floor tops. It starts as far back along -e as the floor's footprint
 /// allows with every particle over the floor (in 2D along +x: particle 0 above the first
-/// centre), centred across; throws std::invalid_argument when it does not fit the floor.
+/// centre), centred across, or with its rear-centre point at x = start_x when that is set;
+/// throws std::invalid_argument when it does not fit the floor.
 /// Every particle gets v = v0 e + vy0 e_y + spin e_perp x (x - X_cm).
 template <int Dim, class Floor>
 SlidingModel<Dim, Floor> make_sliding_object(const SlidingObjectDefinition& d) {
@@ -159,6 +161,21 @@ SlidingModel<Dim, Floor> make_sliding_object(const SlidingObjectDefinition& d) {
   rear[0] = centre[0] - s * e[0];
   if constexpr (Dim == 3) rear[2] = centre[1] - s * e[2];
   rear[1] = floor.top() + d.clearance + d.drop_height;
+  if (!std::isnan(d.start_x)) {  // every particle must stay over the floor along x
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (double a : {0.0, A}) {
+      for (double b : {-0.5 * W, 0.5 * W}) {
+        lo = std::min(lo, a * e[0] + b * across[0]);
+        hi = std::max(hi, a * e[0] + b * across[0]);
+      }
+    }
+    if (!(d.start_x >= fp.lo[0] - lo - tol && d.start_x <= fp.hi[0] - hi + tol)) {
+      throw std::invalid_argument("option --start-x: value " + std::to_string(d.start_x) +
+                                  " puts the object beyond the floor (allowed: [" + std::to_string(fp.lo[0] - lo) +
+                                  ", " + std::to_string(fp.hi[0] - hi) + "])");
+    }
+    rear[0] = d.start_x;
+  }
 
   LatticeDefinition<Dim> ld;
   if constexpr (Dim == 2) {
