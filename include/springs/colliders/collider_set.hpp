@@ -18,7 +18,7 @@ namespace detail {
 ///   bool splits_steps() const;  void begin_events(double dt);
 ///   ContactEvent next_event(const ParticleSystem<Dim>&, double h, bool& stuck) const;
 ///   void resolve_event(ParticleSystem<Dim>&, const ContactEvent&);
-///   void resolve_penetrations(ParticleSystem<Dim>&);
+///   void resolve_rest(ParticleSystem<Dim>&, double left, bool cut);
 template <class C, int Dim, class = void>
 struct HasContactEvents : std::false_type {};
 template <class C, int Dim>
@@ -102,13 +102,14 @@ struct ColliderSet {
     });
   }
 
-  /// After a split step's last drift: the members with events resolve what is left inside
-  /// (when `fallback`: past the cap or stuck), the others run their apply().
+  /// After a split step's last drift, of length `left`: when the step was cut short
+  /// (`fallback`), the members with events resolve the rest (resolve_rest; `cut_member` is the
+  /// one whose contact was cut off, or -1); the members without events run their apply().
   template <int Dim>
-  void finish_split_step(ParticleSystem<Dim>& s, double dt, bool fallback) {
-    visit([&](auto& c, auto) {
+  void finish_split_step(ParticleSystem<Dim>& s, double dt, double left, bool fallback, int cut_member) {
+    visit([&](auto& c, auto index) {
       if constexpr (detail::HasContactEvents<std::decay_t<decltype(c)>, Dim>::value) {
-        if (fallback) c.resolve_penetrations(s);
+        if (fallback) c.resolve_rest(s, left, decltype(index)::value == cut_member);
       } else {
         c.apply(s, dt);
       }

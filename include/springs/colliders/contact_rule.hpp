@@ -32,9 +32,10 @@
 /// springs' stiffness matrix); with a constant force (gravity only) split-step is exact.
 ///
 /// Several contacts in one step are taken in time order, at most contact_cap of them (per particle
-/// for time-of-impact, per step for split-step); past the cap the rest of the step is drifted and
-/// any particle then inside a body is resolved by the mirror rule, and each such resolution is
-/// counted in the collider's past_cap. No particle ends a step inside a rigid body.
+/// for time-of-impact, per step for split-step). Past the cap, time-of-impact drifts the rest and
+/// resolves any particle then inside by the mirror rule; split-step (also when a particle meets
+/// the same body twice within a step) hands the rest of the step to time-of-impact. Each such
+/// hand-over is counted in the collider's fallbacks. No particle ends a step inside a rigid body.
 
 #include <springs/event_driven/collision_time.hpp>
 #include <springs/types.hpp>
@@ -86,7 +87,7 @@ inline ContactRule parse_contact_rule(const std::string& name) {
 }
 
 /// Contacts resolved in time order within one step: per particle (time-of-impact) or per step
-/// (split-step). Past it, the mirror rule resolves the rest and past_cap counts them.
+/// (split-step). Past it the collider's fallback takes the rest, counted in its fallbacks.
 inline constexpr int contact_cap = 16;
 
 /// A particle on a body's surface: |d|^2 - R^2 within this fraction of R^2 (a relative distance
@@ -182,6 +183,30 @@ double entry_time_ending_inside(const Vector<Dim>& d, const Vector<Dim>& w, cons
         df = 2.0 * q.dot(u + (2.0 * t) * b);
       },
       0.0, h, chord);
+}
+
+/// Time t in [0, h] at which a particle enters a ball of radius R along its sub-step path
+/// q(t) = d + t w + t (t - h)/2 a (as entry_time_ending_inside), also when the path crosses the
+/// ball within the sub-step and ends outside it (a thin part of a body, such as the notch between
+/// two overlapping circles): then the path is inside at the chord's closest approach to the
+/// centre, t* = -d.w/|w|^2, and the entry is the one on [0, t*], the same path seen as a sub-step
+/// of length t* with the kicked velocity w + (t* - h)/2 a. `never` if the path is inside at
+/// neither; `stuck` is set when it ends inside without an entry (inside from the start, leaving).
+template <int Dim>
+double path_entry_time(const Vector<Dim>& d, const Vector<Dim>& w, const Vector<Dim>& a, double h, double radius,
+                       bool& stuck) {
+  const double r2 = radius * radius;
+  double reach = h;
+  if (!((d + h * w).squaredNorm() < r2)) {
+    const double speed2 = w.squaredNorm();
+    if (!(speed2 > 0.0)) return event_driven::never;
+    reach = std::min(h, -d.dot(w) / speed2);
+    if (!(reach > 0.0)) return event_driven::never;
+    if (!((d + reach * (w + (0.5 * (reach - h)) * a)).squaredNorm() < r2)) return event_driven::never;
+  }
+  const double t = entry_time_ending_inside<Dim>(d, w + (0.5 * (reach - h)) * a, a, reach, radius);
+  if (!(t < event_driven::never) && reach == h) stuck = true;
+  return t;
 }
 
 /// The elastic reflection of sections 3.9.4: v - 2 (v.n) n for a unit normal n, if v.n < 0

@@ -202,24 +202,18 @@ struct MarbleContact {
   }
 
   /// The earliest entry of a box particle into the sphere within the sub-step of length h, on
-  /// their relative sub-step path (entry_time_ending_inside with the relative offset, kicked
-  /// velocity and acceleration); `stuck` as for the rigid floors.
+  /// their relative sub-step path (path_entry_time with the relative offset, kicked velocity and
+  /// acceleration); `stuck` as for the rigid floors.
   ContactEvent next_event(const ParticleSystem<3>& s, double h, bool& stuck) const {
     ContactEvent first;
     const Vector3 xm = s.x.row(marble), wm = s.v.row(marble);
     const Vector3 am = s.inverse_mass[marble] * s.f.row(marble);
-    const double r2 = radius * radius;
     for_each_in_box(s, [&](Index p) {
       const Vector3 d = Vector3(s.x.row(p)) - xm;
       const Vector3 w = Vector3(s.v.row(p)) - wm;
-      if (!((d + h * w).squaredNorm() < r2)) return;
       const Vector3 a = s.inverse_mass[p] * Vector3(s.f.row(p)) - am;
-      const double t = entry_time_ending_inside(d, w, a, h, radius);
-      if (t < event_driven::never) {
-        first.keep_earlier(ContactEvent{t, p, p, -1});
-      } else {
-        stuck = true;
-      }
+      const double t = path_entry_time(d, w, a, h, radius, stuck);
+      if (t < event_driven::never) first.keep_earlier(ContactEvent{t, p, p, -1});
     });
     return first;
   }
@@ -233,15 +227,13 @@ struct MarbleContact {
     ++touching;
   }
 
-  /// The fallback after a step past the cap (or stuck): the mirror for the box, each resolution
-  /// counted in fallbacks.
-  void resolve_penetrations(ParticleSystem<3>& s) {
-    for_each_in_box(s, [&](Index p) {
-      const ContactImpulse<3> c = resolve_marble_contact(s, marble, p, radius, restitution);
-      if (!c.touched) return;
-      record(s, p, c);
-      ++fallbacks;
-    });
+  /// The fallback of a split step cut short (as RigidBallContacts::resolve_rest): the rest of the
+  /// step, of length `left`, by the time-of-impact rule; `cut` counts a fallback.
+  void resolve_rest(ParticleSystem<3>& s, double left, bool cut) {
+    if (cut) ++fallbacks;
+    const long events = touching;
+    apply_time_of_impact(s, left);
+    touching += events;
   }
 
  private:

@@ -52,27 +52,23 @@ struct RigidBallContacts {
   void begin_events(double /*dt*/) {}
 
   /// The earliest entry of a free particle into a body within the sub-step of length h, along
-  /// its sub-step path (entry_time_ending_inside) from x with the kicked velocity v and the
-  /// acceleration f / m; only particles that end the sub-step inside a body take part. `stuck`
-  /// is set when a particle ends inside without an entry (it started inside, leaving).
+  /// its sub-step path (path_entry_time) from x with the kicked velocity v and the acceleration
+  /// f / m: paths that end inside a body or cross one. A particle above the tops at both ends of
+  /// its chord is skipped (a graze below them is at most (|v| h)^2 / 8R deep, and not seen).
+  /// `stuck` is set when a particle ends inside without an entry (it started inside, leaving).
   template <int Dim>
   ContactEvent next_event(const ParticleSystem<Dim>& s, double h, bool& stuck) const {
     const Floor& f = floor();
     ContactEvent first;
-    const double top = f.top(), r2 = f.radius * f.radius;
+    const double top = f.top();
     for (Index i = 0; i < s.size(); ++i) {
-      if (s.x(i, 1) + h * s.v(i, 1) >= top || s.is_fixed(i)) continue;
+      if ((s.x(i, 1) + h * s.v(i, 1) >= top && s.x(i, 1) >= top) || s.is_fixed(i)) continue;
       const Vector<Dim> x = s.x.row(i), w = s.v.row(i);
-      const Vector<Dim> end = x + h * w;
       const Vector<Dim> a = s.inverse_mass[i] * s.f.row(i);
-      f.for_each_near(end, end, [&](Index body) {
-        if (!(f.offset(end, body).squaredNorm() < r2)) return;
-        const double t = entry_time_ending_inside(f.offset(x, body), f.in_plane(w), f.in_plane(a), h, f.radius);
-        if (t < event_driven::never) {
-          first.keep_earlier(ContactEvent{t, i, body, -1});
-        } else {
-          stuck = true;
-        }
+      const Vector<Dim> wp = f.in_plane(w), ap = f.in_plane(a);
+      f.for_each_near(x, Vector<Dim>(x + h * w), [&](Index body) {
+        const double t = path_entry_time(f.offset(x, body), wp, ap, h, f.radius, stuck);
+        if (t < event_driven::never) first.keep_earlier(ContactEvent{t, i, body, -1});
       });
     }
     return first;
@@ -85,15 +81,19 @@ struct RigidBallContacts {
     reflect(s, e.particle, Vector<Dim>(s.x.row(e.particle)), e.body);
   }
 
-  /// The fallback after a step past the cap (or with a particle stuck inside): every particle
-  /// inside a body is resolved by the mirror rule, and counted in fallbacks.
+  /// The fallback of a split step cut short (past the cap, a contact that returns within the
+  /// step, or a particle stuck inside): the rest of the step, of length `left`, was drifted; the
+  /// time-of-impact rule takes it over along each particle's drift line (it leaves none inside:
+  /// past its own cap the mirror). `cut`: this floor's contact was the one cut off, counted in
+  /// fallbacks.
   template <int Dim>
-  void resolve_penetrations(ParticleSystem<Dim>& s) {
+  void resolve_rest(ParticleSystem<Dim>& s, double left, bool cut) {
     Floor& f = floor();
+    if (cut) ++f.fallbacks;
     for (Index i = 0; i < s.size(); ++i) {
-      if (s.x(i, 1) >= f.top() || s.is_fixed(i) || !f.inside(Vector<Dim>(s.x.row(i)))) continue;
-      f.mirror_near(s, i);
-      ++f.fallbacks;
+      const double y = s.x(i, 1), top = f.top();
+      if ((y >= top && y - left * s.v(i, 1) >= top) || s.is_fixed(i)) continue;
+      time_of_impact(s, i, left);
     }
   }
 

@@ -32,8 +32,8 @@ struct SplitsSteps<M, std::void_t<decltype(std::declval<const M&>().colliders.te
 /// at most contact_cap contacts. Past the cap, or when the same particle meets the same body a
 /// second time within the step (a bounce that returns within one step: a resting or chattering
 /// contact, whose inelastic bounces would shrink without end), the rest of the step is drifted
-/// and the colliders' fallback (the mirror) resolves any particle left inside, which they
-/// count. At the end
+/// and the colliders resolve it by the time-of-impact rule along the drift (resolve_rest), and
+/// count the cut-off contact in their fallbacks. At the end
 /// V^{n+1/2} = w + (h - dt)/2 M^{-1} F^{n+1}, so that the synchronised velocity
 /// V^{n+1/2} + dt/2 M^{-1} F^{n+1} is the last sub-step's. Each contact costs one force
 /// evaluation; no scratch memory.
@@ -62,7 +62,7 @@ void split_leapfrog_step(M& model, double dt) {
     }
     if (!e.found() || again) {
       s.x.noalias() += left * s.v;  // Eq. (33) over what is left of the step
-      colliders.template finish_split_step<Dim>(s, dt, e.found() || stuck);
+      colliders.template finish_split_step<Dim>(s, dt, left, e.found() || stuck, e.found() ? e.member : -1);
       model.compute_forces();
       if (k > 0) s.v.noalias() += (0.5 * (left - dt)) * (inverse_mass * s.f);
       return;
