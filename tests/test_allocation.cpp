@@ -1,5 +1,7 @@
 // No heap allocation inside the step loop: every integrator steps the ex3 scene (springs,
-// gravity, circle collisions) and the ex1 scene (random force, drag) with operator new counted.
+// gravity, circle collisions) and a small marble drop under every contact rule, and the ex1
+// scene (random force, drag), with operator new counted.
+#include <springs/experiments/marble_drop.hpp>
 #include <springs/integrators/integrator.hpp>
 #include <springs/scenes/sliding_object.hpp>
 #include <springs/scenes/three_particles.hpp>
@@ -66,9 +68,23 @@ TEST_CASE("The step loop does not allocate, for every integrator and scene", "[a
   for (const auto& name : integrator_names()) {
     INFO("integrator " << name);
     with_integrator(parse_integrator(name), [&](auto integrator) {
-      scenes::SlidingObjectDefinition slide;
-      auto sliding = scenes::make_sliding_object(slide);
-      CHECK(allocations_in_steps(sliding, integrator, 1e-3, 500) == 0);
+      for (ContactRule rule : contact_rules()) {
+        INFO("contact rule " << contact_rule_name(rule));
+        scenes::SlidingObjectDefinition slide;
+        slide.surface.contact = rule;
+        auto sliding = scenes::make_sliding_object(slide);
+        auto fresh = integrator;
+        CHECK(allocations_in_steps(sliding, fresh, 1e-3, 500) == 0);
+        scenes::NetDefinition net;  // a 9 x 9 net with the marble just above it: contacts at once
+        net.n = 9;
+        net.drop_height = 0.005;
+        net.contact = rule;
+        auto drop = experiments::make_marble_drop(net, {});
+        drop.model.colliders.get<MarbleContact>().reserve_moves();
+        auto again = integrator;
+        CHECK(allocations_in_steps(drop.model, again, 1e-3, 500) == 0);
+        CHECK(drop.model.colliders.get<MarbleContact>().impulses > 0);
+      }
       // The adaptive pairs refuse ex1's random force (not smooth: test_integrators_optimised.cpp).
       if constexpr (!is_adaptive_v<decltype(integrator)>) {
         auto three = scenes::make_three_particles({});
