@@ -88,3 +88,18 @@ if(SPRINGS_BUILD_TESTS)
       "-DHEADER=particles,packing_fraction,events,collisions"
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_benchmark_smoke.cmake)
 endif()
+
+# The contact rules (colliders/contact_rule.hpp): one contact's energy against dt, the long
+# exercise 3 slide, the friction sweep and the marble drop under each rule (docs/contacts.md).
+add_executable(contact_study contact_study.cpp)
+target_link_libraries(contact_study PRIVATE springs::springs)
+target_compile_options(contact_study PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>
+                       $<$<BOOL:${SPRINGS_NATIVE}>:-march=native>)
+if(SPRINGS_BUILD_TESTS)
+  add_test(NAME benchmark.contact_study_smoke
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:contact_study>
+      "-DARGS=--study|one-contact|--quick"
+      -DCSV=${CMAKE_CURRENT_BINARY_DIR}/contact_one_contact.csv
+      "-DHEADER=scene,rule,dt [time],phases,max |dE| [energy],mean dE [energy],max |dE~| [energy],order |dE|,order |dE~|,contacts"
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_benchmark_smoke.cmake)
+endif()
