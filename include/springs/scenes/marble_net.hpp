@@ -26,8 +26,8 @@ struct MarbleNetScene {
 };
 
 /// Builds the net of `d` (make_net) into a model: Eq. (5) springs, gravity g along -y, the air
-/// drag, and the marble's contact with restitution e, whose lookup box reaches `margin` sideways
-/// beyond the marble [length] (0: three spacings).
+/// drag, and the marble's contact with restitution e under the contact rule d.contact, whose
+/// lookup box reaches `margin` sideways beyond the marble [length] (0: three spacings).
 inline MarbleNetScene make_marble_net(const NetDefinition& d, double margin) {
   MarbleNetScene sc;
   sc.net = make_net(d);
@@ -35,6 +35,7 @@ inline MarbleNetScene make_marble_net(const NetDefinition& d, double margin) {
   contact.marble = sc.net.marble;
   contact.radius = d.marble_radius;
   contact.restitution = d.restitution;
+  contact.rule = d.contact;
   contact.grid = sc.net.grid;
   contact.margin = margin > 0.0 ? margin : 3.0 * d.spacing;
   SpringForce springs;
