@@ -42,14 +42,12 @@ int run_on(const app::Parameters& p, scenes::SlidingObjectDefinition& d, experim
   app::Run run("bonus1_slide3d", p, o.out_dir);
   if (o.sweep) return app::slide_sweep<3, Floor>(run, d, s, plan, speeds, o.surfaces, o.threads);
   const double size = d.spacing * static_cast<double>(std::max({d.cols, d.rows, d.layers}));
-  auto* recorder = run.frames(
-      o.frames.enabled ? std::make_unique<app::FrameRecorder3D>(o.frames, run.folder() / "frames", size) : nullptr);
-  const double radius = 0.15 * d.spacing;
+  auto* recorder =
+      run.frames(o.frames.enabled ? std::make_unique<app::FrameRecorder3D>(o.frames, run.folder() / "frames") : nullptr);
   std::cout << "object " << d.cols << " x " << d.rows << " x " << d.layers << " (" << d.cols * d.rows * d.layers
             << " particles) on " << floor_name << ", direction " << d.direction << " deg\n";
-  const auto r = app::slide_into<3, Floor>(run, "slide3d.csv", d, s, plan, [&](double t, const scenes::SlidingModel<3, Floor>& m) {
-    if (recorder) recorder->capture(t, m, radius);
-  });
+  const auto r = app::slide_into<3, Floor>(run, "slide3d.csv", d, s, plan,
+                                          app::SlideFrames3D(recorder, size, 0.15 * d.spacing));
   run.results(r);
   run.set_status(r.run);
   return run.finish(r.wall_seconds);

@@ -34,49 +34,40 @@ struct Options {
   std::string out = "out/bonus2_marble";
 };
 
-#if SPRINGS_HAVE_RENDER
 /// 3D frames of the drop: a perspective view from above at an angle, the net's springs coloured
-/// by strain, the marble a shaded sphere. Drawn at the frame clock's times; PNG encoding runs on
-/// the sink's worker thread (FrameOutput, as for every app: PNG frames or --video).
+/// by strain (its particles are not drawn), the marble a shaded orange sphere.
 class MarbleFrames {
  public:
   MarbleFrames(const app::FrameOptions& o, const std::filesystem::path& dir, const scenes::NetDefinition& d)
-      : renderer_(app::renderer_settings(o)), output_(o, dir) {
+      : recorder_(o, dir) {
     const double half = 0.5 * static_cast<double>(d.n - 1) * d.spacing;
     camera_.eye = Vector3(1.9 * half, 1.3 * half, 2.3 * half);
     camera_.target = Vector3(0.0, -0.15 * half, 0.0);
     camera_.up = Vector3(0.0, 1.0, 0.0);
     camera_.vertical_fov_degrees = 40.0;
     camera_.far_distance = 20.0 * half;
-    radius_ = d.marble_radius;
+    view_.particle_radius = 0.0;
+    view_.spring_width = 1.5;
+    view_.spheres = &marble_;
+    view_.sphere_radius = d.marble_radius;
+    view_.sphere_colour = render::Colour{210, 120, 40};
   }
   void capture(double t, const ParticleSystem<3>& s, const SpringList& springs, Index marble) {
-    const long long due = output_.due_frames(t);
+    const long long due = recorder_.due_frames(t);
     if (due == 0) return;
-    renderer_.begin_frame(camera_);
-    renderer_.draw_springs(s.x, springs, 1.5);
+    view_.x = &s.x;
+    view_.springs = &springs;
     marble_ = s.x.row(marble);
-    renderer_.draw_particles(marble_, radius_, render::Colour{210, 120, 40});  // an orange marble
-    output_.push(renderer_.end_frame(), due, renderer_.last_frame_milliseconds());
+    recorder_.draw(view_, camera_, due);
   }
-  Json finish(double run_seconds) { return output_.finish(run_seconds); }
+  render::FramesReport finish(double run_seconds) { return recorder_.finish(run_seconds); }
 
  private:
-  render::Renderer<3> renderer_;
-  app::FrameOutput output_;
+  app::FrameRecorder3D recorder_;
   render::Camera3D camera_;
+  app::SceneView3D view_;
   Matrix3 marble_ = Matrix3::Zero(1, 3);
-  double radius_ = 0.0;
 };
-#else
-/// Without OSMesa validate_frame_options() refuses --frames, so this is never constructed.
-class MarbleFrames {
- public:
-  MarbleFrames(const app::FrameOptions&, const std::filesystem::path&, const scenes::NetDefinition&) {}
-  void capture(double, const ParticleSystem<3>&, const SpringList&, Index) {}
-  Json finish(double) { return Json(); }
-};
-#endif
 
 }  // namespace
 

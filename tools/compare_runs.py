@@ -38,8 +38,8 @@ RUNS = [
 ]
 
 # Keys whose values are wall-clock times (or derived from them): never compared.
-TIMING_KEYS = {"wall_seconds", "draw_ms_per_frame", "encode_ms_per_frame", "pipe_ms_per_frame", "wait_ms_total",
-               "finish_ms", "share_of_run_on_simulation_thread"}
+TIMING_KEYS = {"wall_seconds", "draw_ms_per_frame", "encode_ms_per_frame", "pipe_ms_per_frame", "worker_ms_per_frame",
+               "wait_ms_total", "finish_ms", "share_of_run_on_simulation_thread"}
 
 
 def flatten(value, path="", out=None):

@@ -85,14 +85,14 @@ class Run {
   }
 
   /// Frames of the run, drawn by `recorder` (any of the apps' recorders: finish(run_seconds)
-  /// returns the timings, recorded as the summary's "frames", or frames.<part> for one part of
-  /// a run); returns the recorder, or null without one (no --frames).
+  /// returns its render::FramesReport, recorded as the summary's "frames", or frames.<part> for
+  /// one part of a run); returns the recorder, or null without one (no --frames).
   template <class Recorder>
   Recorder* frames(std::unique_ptr<Recorder> recorder, const std::string& part = "") {
     if (!recorder) return nullptr;
     Recorder* r = recorder.get();
     auto owner = std::shared_ptr<Recorder>(std::move(recorder));
-    recorders_.push_back({part, [owner](double seconds) { return owner->finish(seconds); }, false});
+    recorders_.push_back({part, [owner](double seconds) { return to_json(owner->finish(seconds)); }, false});
     return r;
   }
   /// Waits for the recorders that are still drawing and records their timings.

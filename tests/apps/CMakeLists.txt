@@ -170,7 +170,7 @@ springs_app_test(NAME frames.bad_size APP ex2_spring ARGS --part a --frames --si
 if(SPRINGS_HAVE_RENDER)
   # 1 time unit at 30 frames per time unit: frames at t = 0, 1/30, ..., 1 (31 of them).
   springs_app_test(NAME frames.ex2_part_d APP ex2_spring ARGS --part d --t-end 1 --frames --size 320x180
-    CHECKS "s['frames']['d']['frames'] == 31" "s['frames']['d']['encode_ms_per_frame'] > 0")
+    CHECKS "s['frames']['d']['frames'] == 31" "s['frames']['d']['worker_ms_per_frame'] > 0")
   springs_app_test(NAME frames.ex1 APP ex1_random ARGS --steps 30 --frames --size 160x90
     CHECKS "s['frames']['frames'] == 10")
   springs_app_test(NAME frames.ex3 APP ex3_micro ARGS --v0 7 --t-end 0.2 --frames --size 320x180
@@ -295,7 +295,7 @@ springs_app_test(NAME bonus2.dt_tunnelling_refused APP bonus2_marble ARGS --drop
 if(SPRINGS_HAVE_RENDER)
   # 0.2 s shown at half speed and 30 frames/s: frames at t = 0, 1/60, ..., 0.2 (13 of them).
   springs_app_test(NAME bonus2.frames APP bonus2_marble ARGS --t-end 0.2 --no-static --frames --size 320x180
-    CHECKS "s['frames']['frames'] == 13" "s['frames']['encode_ms_per_frame'] > 0")
+    CHECKS "s['frames']['frames'] == 13" "s['frames']['worker_ms_per_frame'] > 0")
 endif()
 
 # ---- reliability: bad inputs, write failures, stale outputs, signals, runaway energy -----------
