@@ -10,13 +10,14 @@ its columns (name, unit, meaning) and the fields of summary.json's results (name
 meaning; answers marked). The tables are thus the field tables of the library's results, never
 typed by hand.
 
---check: write nothing; exit 1 if FILE's section differs from what would be written (a ctest
-runs this, so the docs cannot go stale).
+--check: write nothing; exit 1 if FILE's section differs from what would be written, printing
+the first lines of the difference (a ctest runs this, so the docs cannot go stale).
 
 Exit codes: 0 written (or current); 1 stale (--check); 2 bad arguments or a run that failed.
 """
 
 import argparse
+import difflib
 import json
 import os
 import subprocess
@@ -111,6 +112,9 @@ def main():
     if a.check:
         if new != text:
             sys.stderr.write("output_docs.py: %s is stale; run tools/output_docs.py %s\n" % (a.docs, a.build))
+            diff = difflib.unified_diff(text.splitlines(), new.splitlines(), "docs (as committed)", "docs (as generated)",
+                                        lineterm="", n=1)
+            sys.stderr.write("\n".join(list(diff)[:60]) + "\n")
             return 1
         print("%s is current" % a.docs)
         return 0
