@@ -39,7 +39,7 @@ struct CircleSurfaceDefinition {
   double height = 0.0;      ///< y of every centre [length]
   double first_x = 0.0;     ///< x of the first centre [length]
   std::uint64_t seed = 1;   ///< seed of the gaps (springs::Random: the same numbers on every platform)
-  ContactRule contact = ContactRule::mirror;  ///< how a particle's contact is resolved (contact_rule.hpp)
+  ContactRule contact = default_contact_rule;  ///< how a particle's contact is resolved (contact_rule.hpp; split-step)
 };
 
 /// C rigid circles of radius R with centres (centre_x[k], centre_y), centre_x sorted. In 3D the

@@ -7,7 +7,7 @@
 ///
 /// The rules (docs/contacts.md has the measurements behind each statement):
 ///
-///   mirror          sections 3.9.4-3.9.5 of the exercise, the default: after the drift a particle
+///   mirror          sections 3.9.4-3.9.5 of the exercise: after the drift a particle
 ///                   at distance d < R from a centre is moved out to 2R - d along the normal n and
 ///                   its velocity reflected, v - 2 (v.n) n, if it was approaching. One pass after
 ///                   the step, no extra force evaluation.
@@ -23,6 +23,8 @@
 ///                   One extra force evaluation per contact; a step without contact is the plain
 ///                   leap-frog step, bit for bit. Leap-frog only: with other integrators the
 ///                   colliders run after the step and this rule acts as time-of-impact.
+///                   The scenes' default (default_contact_rule): it keeps the energy of long runs
+///                   that the exercise's mirror lets drift by tens of per cent.
 ///
 /// Energy per contact, with forces (measured by benchmarks/contact_study, docs/contacts.md):
 /// mirror and time-of-impact err by O(dt) (the kick that holds the force of the step's start
@@ -51,10 +53,16 @@ namespace springs {
 
 enum class ContactRule { mirror, time_of_impact, split_step };
 
-/// Every rule, the default (mirror: the exercise's) first.
+/// Every rule, the exercise's (mirror) first.
 inline std::vector<ContactRule> contact_rules() {
   return {ContactRule::mirror, ContactRule::time_of_impact, ContactRule::split_step};
 }
+
+/// The rule of the scenes' definitions (CircleSurfaceDefinition, NetDefinition) and the apps:
+/// split-step, whose energy error per contact is second order in dt (docs/contacts.md). A
+/// collider built by hand (CircleSurface, SphereFloor, MarbleContact) keeps the exercise's
+/// mirror until its `rule` is set.
+inline constexpr ContactRule default_contact_rule = ContactRule::split_step;
 
 inline const char* contact_rule_name(ContactRule r) {
   switch (r) {

@@ -36,7 +36,7 @@ struct NetDefinition {
   double offset_x = 0.0;       ///< marble centre's x offset from the net centre [length]
   double offset_z = 0.0;       ///< its z offset [length]
   double restitution = 1.0;    ///< e of each marble-particle contact, in [0, 1]
-  ContactRule contact = ContactRule::mirror;  ///< how a marble-particle contact is resolved (contact_rule.hpp)
+  ContactRule contact = default_contact_rule;  ///< how a marble-particle contact is resolved (contact_rule.hpp; split-step)
 };
 
 /// The built scene: particles 0 .. n^2-1 are the net (row k of particle i + n k along z), the
