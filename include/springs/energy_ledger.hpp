@@ -14,15 +14,29 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <string>
 
 namespace springs {
+
+/// The relative drift a run's books may reach before the run counts as not having kept its
+/// energy [1]. 5 %: the exercises' default runs stay below 2.2 % (exercise 4c, damped and
+/// tumbling at dt = 0.01, 1.05 to 2.12 % over seeds 1-5: leap-frog's damping force lags half a
+/// step and the damping's power jumps at each of its ~1000 contacts, both first order in dt),
+/// the undamped ones below 0.4 % with the split-step contact; the exercise's mirror rule
+/// drifts by 38 to 89 % over a long undamped run (docs/contacts.md).
+inline constexpr double default_drift_tolerance = 0.05;
 
 /// The books. Relative figures are against `scale` (by default |E(0)|, or the sum of the
 /// magnitudes of the energy's parts when E(0) is near zero: the caller passes that).
 class EnergyLedger {
  public:
-  /// `tolerance`: the relative residual beyond which the run has drifted [1].
-  explicit EnergyLedger(double tolerance = 0.02) : tolerance_(tolerance) {}
+  /// `tolerance`: the relative residual beyond which the run has drifted [1]; `dissipative`:
+  /// something in the scene removes energy (damping, drag, inelastic contacts), so the books are
+  /// E(t) + dissipated(t) - E(0) rather than E(t) - E(0) (the same arithmetic; what it means).
+  explicit EnergyLedger(double tolerance, bool dissipative = false)
+      : tolerance_(tolerance), dissipative_(dissipative) {}
+  EnergyLedger() = default;  ///< default_drift_tolerance, nothing dissipative
 
   /// The first sample: time t, energy E(0), the scale of relative figures (0: |E(0)|) and the
   /// damping's power at t [energy/time].
@@ -73,9 +87,13 @@ class EnergyLedger {
   /// Whether every sample stayed within the tolerance.
   bool kept() const { return std::isnan(first_crossing_); }
   long samples() const { return samples_; }
+  bool dissipative() const { return dissipative_; }  ///< the books count dissipated energy
+  /// What the books check, for reports.
+  const char* balance() const { return dissipative_ ? "E(t) + dissipated(t) - E(0)" : "E(t) - E(0)"; }
 
  private:
-  double tolerance_;
+  double tolerance_ = default_drift_tolerance;
+  bool dissipative_ = false;
   double initial_ = 0.0;
   double scale_ = 0.0;
   double t_last_ = 0.0;
@@ -87,6 +105,23 @@ class EnergyLedger {
   double first_crossing_ = std::numeric_limits<double>::quiet_NaN();
   long samples_ = 0;
 };
+
+/// The ledger's field table (springs/io/describe.hpp): a run's energy drift.
+template <class F>
+void describe(F& f, const EnergyLedger& l) {
+  f.field("balance", std::string(l.balance()), "", "what the books check: E(t) - E(0), or with dissipation E(t) + dissipated(t) - E(0)");
+  f.field("initial", l.initial(), "energy", "E(0), the total energy at the first sample");
+  f.field("dissipated", l.dissipated(), "energy", "energy dissipated up to the last sample (damping, drag, inelastic contacts)");
+  f.answer("max_drift", l.max_relative_residual(), "1", "largest |balance| / |E(0)| over the samples");
+  f.field("max_drift_time", l.max_residual_time(), "time", "when it was reached");
+  f.field("final_drift", l.relative_residual(), "1", "balance / |E(0)| at the last sample");
+  f.field("tolerance", l.tolerance(), "1", "the relative drift beyond which the run has not kept its energy (--drift-tolerance)");
+  const double crossed = l.first_crossing_time();
+  f.field("first_crossing_time", std::isnan(crossed) ? std::optional<double>() : std::optional<double>(crossed), "time",
+          "first sample beyond the tolerance (null: none)");
+  f.answer("kept", l.kept(), "", "the books balance: every sample within the tolerance");
+  f.field("samples", l.samples(), "1", "samples the books were kept at");
+}
 
 /// The power the spring damping (Eq. 5) and a linear drag -c v on the free particles remove at
 /// velocities `v` (at the instant of s.x) [energy/time]:

@@ -6,6 +6,7 @@
 #include <springs/analysis/static_equilibrium.hpp>
 #include <springs/colliders/marble_contact.hpp>
 #include <springs/energies.hpp>
+#include <springs/energy_ledger.hpp>
 #include <springs/forces/gravity.hpp>
 #include <springs/forces/linear_drag.hpp>
 #include <springs/forces/spring_force.hpp>
@@ -24,6 +25,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -39,6 +41,8 @@ struct MarbleDropSettings {
   double margin = 0.0;          ///< sideways slack of the contact's lookup box [length]; 0 = 3 spacings
   double max_step_fraction = 0.5;  ///< stop when a contact closes more than this x R in one step
   double settle_band = 0.01;    ///< settled: marble height within this x (drop height + largest sag) of its end value
+  double drift_tolerance = default_drift_tolerance;   ///< relative energy drift the ledger allows (EnergyLedger) [1]
+  bool stop_on_drift = false;      ///< end the drop at the first sample beyond drift_tolerance
 };
 
 /// Largest dt at which the marble's first impact, at v = sqrt(2 g H) onto the net at rest, closes
@@ -99,8 +103,14 @@ struct MarbleDropResult {
   double max_sideways = 0.0;           ///< max sideways displacement of a net particle seen [length]
   double tail_swing = 0.0;             ///< peak-to-peak marble height over the last 10 % of the run [length]
   long impulses = 0;                   ///< contacts with an impulse
+  long contact_fallbacks = 0;          ///< contacts the rule handed to a simpler one (MarbleContact::fallbacks)
+  ContactRule contact_rule = ContactRule::mirror;  ///< the contact's rule
   double wall_seconds = 0.0;
   bool ledger_exact = false;    ///< the integrator's force quadrature is replayed exactly (see below)
+  /// The energy books at every sample: E(t) + damping and drag work + inelastic losses - E(0),
+  /// without the discrete contact's own energy (E_contact), which is what a drift is made of.
+  EnergyLedger energy;
+  bool drifted = false;         ///< the drop was ended at the ledger's first crossing (stop_on_drift)
 };
 
 namespace detail {
@@ -196,7 +206,10 @@ inline scenes::MarbleNetScene make_marble_drop(const scenes::NetDefinition& d, c
 /// left sum dt (B^0 + ... + B^{n-1}) for euler and symplectic-euler. For these the books close
 /// to round-off (ledger_exact; verlet only without drag, since its force sees the predictor V*,
 /// not the stored v); rk4, forest-ruth and backward-euler weigh forces at stages the
-/// observer does not see, and the trapezoid of B then closes them to the method's accuracy.
+/// observer does not see, and the trapezoid of B then closes them to the method's accuracy. So
+/// does leap-frog under the split-step rule (the default), whose split steps evaluate the force
+/// at contact instants: the step-end trapezoid misses B's change within those steps, second
+/// order in dt per split step (measured on the default drop: 7.7e-5 of M g t over 20 s).
 ///
 /// Energy ledger: E_k + E_gravity + E_spring + W_damping + W_contacts - E_contact = E(0), with
 /// W_damping the work of the damping and drag forces the integrator used, by the trapezoid of
@@ -205,6 +218,11 @@ inline scenes::MarbleNetScene make_marble_drop(const scenes::NetDefinition& d, c
 /// added (contact_discretisation_energy). For leap-frog this is the step's own energy identity:
 /// the books close to the conservative trapezoid's error and a bounded dt^2 |F|^2 / 8m, second
 /// order in dt; for the other integrators to their accuracy.
+///
+/// The drift check (EnergyLedger, result.energy), at every sample: E_k + E_gravity + E_spring +
+/// W_damping + W_contacts - E(0), the same books without E_contact, so that a contact rule that
+/// adds energy shows as a drift; with stop_on_drift the run ends at its first crossing of
+/// drift_tolerance.
 ///
 /// Guards (SimulationError, output so far kept): a non-finite state; a contact that closed more
 /// than max_step_fraction x R in one step (tunnelling risk: use a smaller dt); a net particle
@@ -226,9 +244,17 @@ MarbleDropResult run_marble_drop(scenes::MarbleNetScene& sc, I& integrator, cons
   const bool trapezoid = quadrature != ForceQuadrature::left_sum;
 
   MarbleDropResult result;
-  result.ledger_exact = quadrature == ForceQuadrature::left_sum || quadrature == ForceQuadrature::trapezoid ||
-                        (quadrature == ForceQuadrature::trapezoid_predicted &&
-                         model.forces.get<LinearDrag>().coefficient == 0.0);
+  result.energy = EnergyLedger(settings.drift_tolerance, model.forces.get<LinearDrag>().coefficient > 0.0 ||
+                                                             contact.restitution < 1.0 ||
+                                                             std::any_of(springs.kd.begin(), springs.kd.end(),
+                                                                         [](double k) { return k > 0.0; }));
+  double dissipated_booked = 0.0;  // damping, drag and inelastic losses fed to result.energy so far
+  // A split step (leap-frog under the split-step rule) evaluates forces at contact instants the
+  // observer does not see: its quadrature of the border's force is not the step-end trapezoid.
+  const bool split = std::is_same_v<I, LeapFrog> && contact.splits_steps();
+  result.ledger_exact = !split && (quadrature == ForceQuadrature::left_sum || quadrature == ForceQuadrature::trapezoid ||
+                                   (quadrature == ForceQuadrature::trapezoid_predicted &&
+                                    model.forces.get<LinearDrag>().coefficient == 0.0));
   double free_mass = 0.0;
   for (Index p = 0; p < s.size(); ++p) {
     if (!s.is_fixed(p)) free_mass += s.mass[p];
@@ -401,7 +427,12 @@ MarbleDropResult run_marble_drop(scenes::MarbleNetScene& sc, I& integrator, cons
       if (step == 0) {
         p0 = m.momentum;
         balance0 = m.energy_balance();
+        result.energy.start(t, m.energies.total());
+      } else {
+        result.energy.add_dissipated(m.damping_loss + m.contact_loss - dissipated_booked);
+        result.energy.record(t, m.energies.total());
       }
+      dissipated_booked = m.damping_loss + m.contact_loss;
       m.momentum_residual = (m.momentum - p0 - m.gravity_impulse - m.border_impulse - m.drag_impulse).norm();
       if (step == 0) result.first = m;
       check(step, t, m);
@@ -409,6 +440,10 @@ MarbleDropResult run_marble_drop(scenes::MarbleNetScene& sc, I& integrator, cons
       sample_y.push_back(m.marble_y);
       result.last = m;
       on_sample(m, static_cast<const ParticleSystem<3>&>(s), static_cast<const Matrix3&>(v_n));
+      if (settings.stop_on_drift && !result.energy.kept()) {
+        result.drifted = true;
+        return false;
+      }
     }
     return true;
   });
@@ -419,6 +454,8 @@ MarbleDropResult run_marble_drop(scenes::MarbleNetScene& sc, I& integrator, cons
   }
   result.max_step_fraction = contact.max_step_fraction;
   result.impulses = contact.impulses;
+  result.contact_fallbacks = contact.fallbacks;
+  result.contact_rule = contact.rule;
   // Settled: the last time the marble was outside the band about its final height.
   const double band = settings.settle_band * (result.first.marble_y - radius + result.largest_sag);
   const double y_end = sample_y.empty() ? 0.0 : sample_y.back();
@@ -600,7 +637,11 @@ void describe(F& f, const MarbleDropStudy& s) {
     g.field("contact_loss", r.last.contact_loss, "energy", "lost in inelastic contacts");
     g.field("contact_discretisation_energy", r.last.contact_discretisation, "energy", "added by the discrete contact");
   }, "the momentum and energy ledgers");
+  f.group("energy_ledger", r.energy, "the energy books kept at every sample, without the discrete contact's energy: did the run keep its energy");
+  f.field("ended_by_drift", r.drifted, "", "the run was ended at the ledger's first crossing (no --allow-drift)");
   f.group("contact", [&](auto& g) {
+    g.field("rule", std::string(contact_rule_name(r.contact_rule)), "", "how a marble-particle contact was resolved");
+    g.field("fallbacks", r.contact_fallbacks, "1", "contacts the rule handed to a simpler one (past its cap, or a resting contact)");
     g.field("impulses", r.impulses, "1", "contacts with an impulse");
     g.field("max_step_fraction", r.max_step_fraction, "1", "largest (approach speed) dt / R of a contact");
     g.field("max_sideways", r.max_sideways, "length", "largest sideways displacement of a net particle");

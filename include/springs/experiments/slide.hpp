@@ -7,6 +7,7 @@
 
 #include <springs/analysis/friction.hpp>
 #include <springs/diagnostics.hpp>
+#include <springs/energy_ledger.hpp>
 #include <springs/integrators/integrator.hpp>
 #include <springs/io/csv_writer.hpp>
 #include <springs/io/describe.hpp>
@@ -34,6 +35,8 @@ struct SlideSettings {
   double stop_speed = 0.05;  ///< the object has stopped when |v_cm| falls below this [length/time]
   double fit_skip = 0.0;     ///< time after the first contact left out of the friction fit [time]
   analysis::PhaseCriteria phases;  ///< when a slow tail is a creep, left out of the fit
+  double drift_tolerance = default_drift_tolerance;   ///< relative energy drift the ledger allows (EnergyLedger) [1]
+  bool stop_on_drift = false;      ///< end the slide at the first sample beyond drift_tolerance
 
   static TimeStepRequest default_step() {
     TimeStepRequest r;
@@ -96,12 +99,14 @@ struct SlideOutcome {
   TimeStepPlan step;
   RunResult run;
   std::optional<AdaptiveStatistics> adaptive;  ///< an adaptive integrator's steps; empty for fixed-step ones
-  std::string end = "t_end";        ///< left_surface, stopped, t_end or interrupted
+  std::string end = "t_end";        ///< left_surface, stopped, t_end, energy_drift or interrupted
   Vector<Dim> travel = Vector<Dim>::Zero();  ///< u, the unit direction of travel (sign of v0 times e)
   double first_contact_time = -1.0; ///< time of the first reflection; -1 if none [time]
   analysis::SlidingPhases phases;   ///< deceleration, and the creep after it
   analysis::FrictionFit friction;   ///< v_slide(t) over the deceleration
   long contacts = 0;                ///< reflections
+  long contact_fallbacks = 0;       ///< contacts the rule handed to a simpler one (the floor's fallbacks)
+  std::string contact_rule;         ///< the floor's contact rule (contact_rule.hpp)
   Vector<Dim> impulse = Vector<Dim>::Zero();  ///< impulse the floor gave [mass length/time]
   double mu_from_impulse = 0.0;     ///< -J.u / J_y: tangential over normal impulse [1]
   Energies initial, final;
@@ -111,6 +116,7 @@ struct SlideOutcome {
   double angle_final = 0.0;         ///< pitch of the bottom edge since t = 0, unwrapped [rad]
   double angle_max = 0.0;           ///< largest |pitch| reached [rad]; above pi/2 it tumbled
   bool damped = false;              ///< the springs are damped (kd > 0): energy leaves the object
+  EnergyLedger ledger;              ///< the energy books, kept at every dt: E(t) - E(0), with damping + its work
   double wall_seconds = 0.0;        ///< run time of the simulation and its analysis [s]
 
   bool tumbled() const { return angle_max > 0.5 * 3.14159265358979323846; }
@@ -128,11 +134,14 @@ struct NoSlideObserver {
   void operator()(double, const M&) const {}
 };
 
-/// Runs one slide with the planned step until the object leaves the floor, stops, or t_end;
+/// Runs one slide with the planned step until the object leaves the floor, stops, or t_end (or,
+/// with stop_on_drift, the energy books first leave drift_tolerance: end "energy_drift");
 /// writes a CSV row (the columns of describe(SlideSample)) every sample_every steps of dt and at
 /// the end when `csv` is given; calls on_step(t, model) at every dt (frames). Samples v_slide at
 /// every dt for the phase split and the friction fit (buffers reserved up front, so the loop does
-/// not allocate).
+/// not allocate). Keeps the energy books (EnergyLedger) at every dt: without damping E(t) - E(0);
+/// with kd > 0 also the damping's power dissipation_rate (Eq. 5's kd (r^ . dv)^2 per spring, at
+/// the synchronised velocities), integrated by the trapezoid rule over dt.
 /// Throws SimulationError if the state stops being finite.
 template <int Dim, class Floor, class OnStep = NoSlideObserver>
 SlideOutcome<Dim> run_slide(const scenes::SlidingObjectDefinition& d, const SlideSettings& s, const TimeStepPlan& plan,
@@ -142,6 +151,10 @@ SlideOutcome<Dim> run_slide(const scenes::SlidingObjectDefinition& d, const Slid
   out.step = plan;
   auto model = scenes::make_sliding_object<Dim, Floor>(d);
   const auto& floor = model.colliders.template get<Floor>();
+  const SpringList& springs = model.forces.template get<SpringForce>().springs;
+  out.damped = d.kd > 0.0;
+  out.ledger = EnergyLedger(s.drift_tolerance, out.damped);
+  bool drifted = false;
   const long k = plan.substeps;
   const long user_steps = plan.steps;
   RunSettings rs;
@@ -183,14 +196,19 @@ SlideOutcome<Dim> run_slide(const scenes::SlidingObjectDefinition& d, const Slid
     out.angle_final = angle;
     out.angle_max = std::max(out.angle_max, std::abs(angle));
     const Energies e = model.energies(v);
+    const double power = out.damped ? dissipation_rate(model.system, springs, v) : 0.0;
     if (step == 0) {
       out.initial = e;
       out.internal_initial = internal_kinetic_energy(model.system, v);
       out.translational_initial = translational_kinetic_energy(model.system, v);
+      out.ledger.start(t, e.total(), 0.0, power);
+    } else {
+      out.ledger.record(t, e.total(), power);
     }
     out.max_energy_drift = std::max(out.max_energy_drift, std::abs(e.total() - out.initial.total()));
     state = scenes::slide_state(model, vcm, s.stop_speed, moving);
-    const bool last = state != scenes::SlideState::sliding || step == rs.steps;
+    drifted = s.stop_on_drift && !out.ledger.kept();
+    const bool last = state != scenes::SlideState::sliding || drifted || step == rs.steps;
     if (last) {
       out.final = e;
       out.internal_final = internal_kinetic_energy(model.system, v);
@@ -207,7 +225,7 @@ SlideOutcome<Dim> run_slide(const scenes::SlidingObjectDefinition& d, const Slid
       sample.angle = angle;
       io::write_row(*csv, sample);
     }
-    return state == scenes::SlideState::sliding;
+    return state == scenes::SlideState::sliding && !drifted;
   };
   out.run = with_integrator(plan.integrator, [&](auto integrator) {
     set_tolerance(integrator, s.tolerance);
@@ -221,9 +239,12 @@ SlideOutcome<Dim> run_slide(const scenes::SlidingObjectDefinition& d, const Slid
     out.end = "interrupted";
   } else if (state != scenes::SlideState::sliding) {
     out.end = scenes::slide_state_name(state);
+  } else if (drifted) {
+    out.end = "energy_drift";
   }
   out.contacts = floor.contacts;
-  out.damped = d.kd > 0.0;
+  out.contact_fallbacks = floor.fallbacks;
+  out.contact_rule = contact_rule_name(floor.rule);
   out.impulse = scenes::floor_impulse<Dim>(floor);
   out.mu_from_impulse = out.impulse[1] > 0.0 ? -out.impulse.dot(u) / out.impulse[1] : 0.0;
   const double t_fit = out.first_contact_time >= 0.0 ? out.first_contact_time + s.fit_skip : out.run.time + 1.0;
@@ -236,7 +257,7 @@ SlideOutcome<Dim> run_slide(const scenes::SlidingObjectDefinition& d, const Slid
 /// The slide's field table (springs/io/describe.hpp): the summary.json block of one slide.
 template <class F, int Dim>
 void describe(F& f, const SlideOutcome<Dim>& o) {
-  f.answer("end", o.end, "", "how the slide ended: left_surface, stopped, t_end or interrupted");
+  f.answer("end", o.end, "", "how the slide ended: left_surface, stopped, t_end, energy_drift or interrupted");
   f.field("time_reached", o.run.time, "time", "simulated time at the end");
   f.field("first_contact_time", o.first_contact_time, "time", "time of the first reflection (-1: none)");
   f.field("direction_of_travel", o.travel, "1", "u, the unit direction of travel");
@@ -247,6 +268,8 @@ void describe(F& f, const SlideOutcome<Dim>& o) {
   f.answer("mu_from_impulse", o.mu_from_impulse, "1",
            "friction coefficient as tangential over normal impulse of the floor, -J.u / J_y");
   f.field("contacts", o.contacts, "1", "reflections off the floor");
+  f.field("contact_rule", o.contact_rule, "", "how a contact with the floor was resolved (mirror, time-of-impact, split-step)");
+  f.field("contact_fallbacks", o.contact_fallbacks, "1", "contacts the rule handed to a simpler one (past its cap)");
   f.field("rotation_final", o.angle_final, "rad", "pitch of the bottom edge at the end, unwrapped");
   f.field("rotation_max", o.angle_max, "rad", "largest |pitch| reached");
   f.answer("tumbled", o.tumbled(), "", "the object turned over (|pitch| above pi/2)");
@@ -274,6 +297,7 @@ void describe(F& f, const SlideOutcome<Dim>& o) {
     g.field("dissipated", o.dissipated(), "energy", "total energy lost: by the damping, or the integrator's error when kd = 0");
     g.field("damped", o.damped, "", "the springs are damped (kd > 0)");
   }, "the energy bookkeeping of the slide");
+  f.group("energy_ledger", o.ledger, "the energy books kept at every dt: did the run keep its energy");
   f.field("wall_seconds", o.wall_seconds, "s", "run time of the simulation and its analysis");
 }
 
