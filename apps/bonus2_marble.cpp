@@ -3,6 +3,7 @@
 /// time to settle, and the final sag against the static equilibrium.
 
 #include "common/app.hpp"
+#include "common/energy_drift.hpp"
 #include "common/frames.hpp"
 #include "common/tolerance.hpp"
 
@@ -31,6 +32,8 @@ struct Options {
   double t_end = 20.0;
   double sample_interval = 0.005;
   bool static_solve = true;
+  std::string contact = contact_rule_name(default_contact_rule);
+  app::DriftOptions drift;
   std::string out = "out/bonus2_marble";
 };
 
@@ -101,6 +104,8 @@ int main(int argc, char** argv) {
     p.add("offset-x", d.offset_x, "marble's x offset from the net centre", "length", app::Range{});
     p.add("offset-z", d.offset_z, "marble's z offset from the net centre", "length", app::Range{});
     p.add("restitution", d.restitution, "e of each marble-particle contact (1 elastic)", "1", app::Range::closed(0, 1));
+    app::add_contact_option(p, o.contact, "the marble");
+    app::add_drift_options(p, o.drift);
     p.add_time_step("dt", o.dt, "time step; auto also keeps the first impact below 1 % of R per step", "time",
                     app::Range::positive(1.0));
     p.add("integrator", o.integrator, "integrator", integrator_names());
@@ -115,6 +120,7 @@ int main(int argc, char** argv) {
     app::add_frame_options(p, frame_options);
     if (!p.parse(argc, argv)) return app::exit_ok;
     app::validate_frame_options(frame_options);
+    d.contact = parse_contact_rule(o.contact);
     try {
       scenes::validate(d);
     } catch (const std::invalid_argument& e) {
@@ -127,6 +133,8 @@ int main(int argc, char** argv) {
     settings.integrator = kind;
     settings.t_end = o.t_end;
     settings.sample_interval = o.sample_interval;
+    settings.drift_tolerance = o.drift.tolerance;
+    settings.stop_on_drift = !o.drift.allow;
     auto scene = experiments::make_marble_drop(d, settings);
     TimeStepRequest request;  // --dt (or auto), no substeps, --force
     request.dt = o.dt.value;
@@ -155,6 +163,7 @@ int main(int argc, char** argv) {
                                              });
       });
     });
+    run.energy_check(r.drop.energy, o.drift.allow, app::drift_cause(d.contact, plan.step));
     run.results(r);
     run.set_status(r.drop.run);
     return run.finish(r.drop.wall_seconds);

@@ -84,7 +84,10 @@ int main(int argc, char** argv) {
       }
       app::apply_slide_options(text, d, s);
       plans.push_back(app::plan_slide<2, CircleSurface>(d, s, text));
-      if (parts.size() == 1) base_text.dt = text.dt;  // summary.json: the dt used
+      if (parts.size() == 1) {  // summary.json: the dt and start x used
+        base_text.dt = text.dt;
+        base_text.start_x = text.start_x;
+      }
       defs.push_back(d);
       settings.push_back(s);
     }

@@ -24,10 +24,11 @@
 namespace springs::app {
 
 /// Exit codes: 0 success, 1 unexpected failure (a write error included), 2 bad input (nothing
-/// written), 3 the simulation blew up (output up to that point kept), 128 + the signal number
+/// written), 3 the run failed: the simulation blew up, or its energy drifted beyond the
+/// tolerance (Run::energy_check; output up to that point kept), 128 + the signal number
 /// when SIGINT (130), SIGTERM (143) or SIGHUP (129) ended the run. An app's body returns
 /// exit_interrupted for any of them; run_main turns it into 128 + the signal that arrived.
-enum ExitCode : int { exit_ok = 0, exit_failure = 1, exit_usage = 2, exit_blow_up = 3, exit_interrupted = 130 };
+enum ExitCode : int { exit_ok = 0, exit_failure = 1, exit_usage = 2, exit_run_failed = 3, exit_interrupted = 130 };
 
 /// Thrown when a signal ended a run, to skip the work after it; run_main reports it.
 using springs::Interrupted;
@@ -61,7 +62,7 @@ inline int run_main(const std::string& name, const std::function<int()>& body) {
     return exit_usage;
   } catch (const SimulationError& e) {
     std::cerr << name << ": simulation stopped: " << e.what() << "\n";
-    return exit_blow_up;
+    return exit_run_failed;
   } catch (const std::invalid_argument& e) {
     std::cerr << name << ": error: " << e.what() << "\n";
     return exit_usage;

@@ -95,6 +95,20 @@ class Parameters {
         "NUMBER|auto");
   }
 
+  /// A number in `range` or "auto", whose meaning `auto_meaning` gives (e.g. a start position
+  /// worked out from the scene). As for a time step, summary.json records the number the app
+  /// worked out, with source "auto".
+  void add_number_or_auto(const std::string& name, TimeStep& target, const std::string& help, const std::string& unit,
+                          Range range, const std::string& auto_meaning) {
+    const std::string allowed = range.text() + " or auto";
+    add_number<TimeStep>(
+        name, target, unit, range, allowed, "a number or auto",
+        [allowed](const std::string& t) { return t == "auto" ? TimeStep{0.0, true} : TimeStep{parse_real(t, allowed), false}; },
+        describe(help + "; auto = " + auto_meaning, unit, target.automatic ? "auto" : io::format_number(target.value),
+                 allowed),
+        "NUMBER|auto");
+  }
+
   /// The seed of every random choice the app makes.
   void add_seed(std::uint64_t& target) {
     add_number<std::uint64_t>("seed", target, "", Range::non_negative(), seed_range, "a non-negative integer",

@@ -3,8 +3,10 @@
 /// Run: the one skeleton every app's run goes through. It owns the output folder, the summary,
 /// the CSV files and the frame recorders of the run, and ends the run in one place: on success
 /// (results, status, the console's answer block, the files written), on a blow-up (the files
-/// closed whole, the failure recorded, the summary written, exit 3) and on a signal (status
-/// "interrupted", what finished kept).
+/// closed whole, the failure recorded, the summary written, exit 3), on energy books that left
+/// their tolerance (status "energy drift", the files whole, exit 3; with --allow-drift the status
+/// stands and the summary's notes say so) and on a signal (status "interrupted", what finished
+/// kept).
 ///
 /// The summary's layout, the same for every app: the head (app, version, parameters and their
 /// sources), the entries the app records (the time step, the scene's settings), the status
@@ -17,6 +19,7 @@
 #include "parameters.hpp"
 #include "results.hpp"
 
+#include <springs/energy_ledger.hpp>
 #include <springs/interrupt.hpp>
 #include <springs/io/csv_writer.hpp>
 #include <springs/io/describe.hpp>
@@ -27,8 +30,10 @@
 #include <deque>
 #include <filesystem>
 #include <functional>
+#include <iomanip>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -139,6 +144,29 @@ class Run {
     }
   }
 
+  /// Checks the energy books of the run (or of its part `part`): prints the drift line; books
+  /// that left their tolerance add a note to the summary, and unless `allow` (--allow-drift)
+  /// finish() ends the run with status "energy drift" and exit 3. `cause`: the likely cause and
+  /// what to try (drift_cause).
+  void energy_check(const EnergyLedger& ledger, bool allow, const std::string& cause, const std::string& part = "") {
+    const auto text = [](double x) {
+      std::ostringstream out;
+      out << std::setprecision(6) << x;
+      return out.str();
+    };
+    const auto percent = [&](double x) { return text(100.0 * x) + " %"; };
+    std::string line = "energy" + (part.empty() ? std::string() : " (" + part + ")") + ": largest |" +
+                       ledger.balance() + "| = " + percent(ledger.max_relative_residual()) + " of |E(0)| at t = " +
+                       text(ledger.max_residual_time()) + " (tolerance " + percent(ledger.tolerance()) + ")";
+    if (!ledger.kept()) {
+      line += "; it crossed the tolerance at t = " + text(ledger.first_crossing_time()) +
+              "; likely cause: " + cause + (allow ? " (run to the end: --allow-drift)" : "");
+      drift_notes_.push_back("energy drift" + line.substr(6));
+      drift_failed_ = drift_failed_ || !allow;
+    }
+    std::cout << line << "\n";
+  }
+
   /// The status of a run made of parts, or of a sweep.
   void set_status(RunStatus status) { set_status(status, nullptr); }
   /// The status of a single run: how it ended, the steps taken and the time reached.
@@ -146,11 +174,18 @@ class Run {
 
   /// Ends a run that reached its end: closes every file (a failed write throws and the summary
   /// is not written), waits for the frames, writes schema.json and summary.json, and prints the
-  /// answers, the status and the files written. Returns the exit code.
+  /// answers, the status and the files written. Returns the exit code: 0, or 3 for an energy
+  /// drift not allowed (energy_check), or the interrupted code.
   int finish(double run_seconds = 0.0) {
     close_files();
     finish_frames(run_seconds);
     if (status_.empty()) set_status(RunStatus::completed);
+    const bool drift_failed = drift_failed_ && !interrupted_;
+    if (!drift_notes_.empty()) status_["notes"] = drift_notes_;
+    if (drift_failed) {
+      status_["status"] = "energy drift";
+      status_["error"] = drift_notes_.front();
+    }
     write_schema();
     write_summary();
     std::cout << "answers:\n";
@@ -159,7 +194,8 @@ class Run {
     std::cout << "wrote";
     for (const auto& f : files_) std::cout << " " << (folder_ / f.name).string();
     std::cout << " " << (folder_ / "schema.json").string() << " " << (folder_ / "summary.json").string() << "\n";
-    return interrupted_ ? exit_interrupted : exit_ok;
+    if (drift_failed) std::cerr << app_ << ": " << drift_notes_.front() << "\n";
+    return interrupted_ ? exit_interrupted : drift_failed ? exit_run_failed : exit_ok;
   }
 
  private:
@@ -249,6 +285,8 @@ class Run {
   std::deque<File> files_;  // a deque: the writers handed out stay where they are
   std::vector<Frames> recorders_;
   bool interrupted_ = false;
+  std::vector<std::string> drift_notes_;  // one per drifted part (energy_check)
+  bool drift_failed_ = false;             // a drift not allowed: status "energy drift", exit 3
 };
 
 }  // namespace springs::app

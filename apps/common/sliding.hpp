@@ -5,6 +5,7 @@
 /// sweep inside a Run.
 
 #include "app.hpp"
+#include "energy_drift.hpp"
 #include "frames.hpp"
 #include "parameters.hpp"
 #include "run.hpp"
@@ -18,6 +19,7 @@
 
 #include <algorithm>
 #include <iostream>
+#include <limits>
 #include <string>
 #include <thread>
 #include <utility>
@@ -31,11 +33,14 @@ struct SlideOptionText {
   TimeStep dt{0.002};                   ///< --dt, a number or auto
   std::string integrator = "leapfrog";  ///< --integrator
   std::string layout = "gaps";          ///< --layout
+  std::string contact = contact_rule_name(default_contact_rule);  ///< --contact
+  TimeStep start_x{0.0, true};          ///< --start-x, a number or auto (as far back as the floor allows)
+  DriftOptions drift;                   ///< --drift-tolerance, --allow-drift
 };
 
 /// Registers every parameter of the object, the floor and the run (--v0, --seed, --rows, --cols,
-/// --circles, --R, --ks, --kd, --g, --dt, --t-end, ...); with dim = 3 also --layers and
-/// --floor-depth.
+/// --circles, --R, --ks, --kd, --g, --dt, --t-end, --start-x, --contact, --drift-tolerance, ...);
+/// with dim = 3 also --layers and --floor-depth.
 inline void add_slide_options(Parameters& p, scenes::SlidingObjectDefinition& d, experiments::SlideSettings& s,
                               SlideOptionText& text, int dim = 2) {
   p.add("rows", d.rows, "Nr, particle rows of the object (height, along y)", "particles", Range::closed(1, 1000));
@@ -75,6 +80,12 @@ inline void add_slide_options(Parameters& p, scenes::SlidingObjectDefinition& d,
         "1/time", Range::closed(-1000, 1000));
   p.add("drop-height", d.drop_height, "start this high above the resting position", "length",
         Range::non_negative(1e4));
+  p.add_number_or_auto("start-x", text.start_x,
+                       "x of the object's rear" + std::string(dim == 3 ? "-centre point" : " bottom particle") +
+                           " at t = 0 (every particle must start over the floor)",
+                       "length", Range{}, "as far back as the floor allows");
+  add_contact_option(p, text.contact, dim == 3 ? "the floor" : "the circles");
+  add_drift_options(p, text.drift);
   p.add("clearance", d.clearance, "gap between the bottom of the object and the floor tops at rest", "length",
         Range::non_negative(1));
   p.add_time_step("dt", text.dt, "time step (output sampling step)", "time", Range::positive(1));
@@ -100,10 +111,14 @@ inline void apply_slide_options(const SlideOptionText& text, scenes::SlidingObje
   s.step.automatic = text.dt.automatic;
   s.integrator = parse_integrator(text.integrator);
   d.surface.layout = text.layout == "positions" ? FloorLayout::positions : FloorLayout::gaps;
+  d.surface.contact = parse_contact_rule(text.contact);
+  d.start_x = text.start_x.automatic ? std::numeric_limits<double>::quiet_NaN() : text.start_x.value;
+  s.drift_tolerance = text.drift.tolerance;
+  s.stop_on_drift = !text.drift.allow;
 }
 
-/// Plans the time step (--dt auto, substeps, refusal) and writes the dt used back into `text`
-/// (for summary.json); call before any output. Refuses a start that is not finite, a stability
+/// Plans the time step (--dt auto, substeps, refusal) and writes the dt used and the start x
+/// back into `text` (for summary.json); call before any output. Refuses a start that is not finite, a stability
 /// estimate that under- or overflows, and (plan_time_step) too few or too many steps.
 template <int Dim, class Floor>
 TimeStepPlan plan_slide(const scenes::SlidingObjectDefinition& d, experiments::SlideSettings& s, SlideOptionText& text) {
@@ -117,6 +132,9 @@ TimeStepPlan plan_slide(const scenes::SlidingObjectDefinition& d, experiments::S
   s.step.dt = plan.dt;
   s.step.automatic = false;
   text.dt.value = plan.dt;
+  // The rear-centre point: midway between the rear bottom particles of the first and last layer.
+  const Index last_layer = static_cast<Index>(d.cols * d.rows * (d.layers - 1));
+  text.start_x.value = 0.5 * (model.system.x(0, 0) + model.system.x(last_layer, 0));
   return plan;
 }
 
@@ -154,15 +172,17 @@ struct SlideFrames2D {
 
 /// Runs one slide of `run` (its part `part`, if the run has parts), its time series in
 /// OUT/csv_name, calling on_step(t, model) at every dt (frames); a blow-up ends the run through
-/// Run::guard.
+/// Run::guard, energy books beyond their tolerance through Run::energy_check.
 template <int Dim, class Floor, class OnStep>
 experiments::SlideOutcome<Dim> slide_into(Run& run, const std::string& csv_name, const scenes::SlidingObjectDefinition& d,
                                           const experiments::SlideSettings& s, const TimeStepPlan& plan,
                                           OnStep&& on_step, const std::string& part = "") {
   std::cout << time_step_report(plan) << "\n";
   io::CsvWriter& csv = run.table<experiments::SlideSample<Dim>>(csv_name);
-  return run.guard([&] { return experiments::run_slide<Dim, Floor>(d, s, plan, &csv, std::forward<OnStep>(on_step)); },
-                   part);
+  auto o = run.guard([&] { return experiments::run_slide<Dim, Floor>(d, s, plan, &csv, std::forward<OnStep>(on_step)); },
+                     part);
+  run.energy_check(o.ledger, !s.stop_on_drift, drift_cause(d.surface.contact, plan), part);
+  return o;
 }
 
 /// Runs the sweep (experiments::run_slide_sweep) and ends the run: OUT/sweep.csv (finished runs
@@ -174,7 +194,9 @@ int slide_sweep(Run& run, const scenes::SlidingObjectDefinition& d, const experi
   const unsigned threads =
       threads_option > 0 ? static_cast<unsigned>(threads_option) : std::max(1U, std::thread::hardware_concurrency());
   std::cout << time_step_report(plan) << "\n";
-  const auto r = experiments::run_slide_sweep<Dim, Floor>(d, s, plan, speeds, surfaces, threads);
+  experiments::SlideSettings each = s;
+  each.stop_on_drift = false;  // every run of the sweep goes to its end, as a single run with --allow-drift
+  const auto r = experiments::run_slide_sweep<Dim, Floor>(d, each, plan, speeds, surfaces, threads);
   io::CsvWriter& csv = run.table<experiments::SweepRun<Dim>>("sweep.csv");
   for (const auto& x : r.runs) {
     if (x.finished) io::write_row(csv, x);
