@@ -142,6 +142,40 @@ springs_app_test(NAME ex3.bad_direction_2d APP ex3_micro ARGS --direction 90 EXP
   STDERR_REGEX "option --direction: value 90.* is not allowed in 2D" NO_OUTPUT)
 springs_app_test(NAME ex3.bad_sweep_list APP ex3_micro ARGS --sweep --sweep-v0 3,x EXPECT_CODE 2
   STDERR_REGEX "option --sweep-v0: value 'x' is not a number" NO_OUTPUT)
+# Energy drift. An undamped object sliding and creeping over 1000 circles from their middle
+# (the long run of docs/contacts.md, cut to t = 1500): the mirror rule's O(dt) energy error per
+# contact adds up and crosses the 5 % tolerance at t = 885 (seed 1): status "energy drift", exit 3,
+# the CSV whole and ending at the crossing. Split-step keeps the same run to 0.06 % (its O(dt^2)
+# per contact; measured), so it completes; with --allow-drift the mirror run completes too and
+# its summary still says it drifted. Each takes under 2 s.
+set(long_slide --circles 1000 --v0 5 --stop-speed 0 --start-x 500 --t-end 1500 --seed 1)
+springs_app_test(NAME ex3.drift_mirror_stops APP ex3_micro ARGS ${long_slide} --contact mirror EXPECT_CODE 3
+  STDERR_REGEX "energy drift: largest .E.t. - E.0.. = [0-9.]+ % of .E.0.. at t = [0-9.]+ .tolerance 5 %.; it crossed the tolerance at t = 8[0-9][0-9].[0-9]+; likely cause: the mirror contact rule.*use --contact split-step.*smaller --dt"
+  WHOLE_ROWS ex3.csv
+  CHECKS "s['status'] == 'energy drift'" "s['parameters']['contact'] == 'mirror'" "s['results']['end'] == 'energy_drift'"
+         "not s['results']['energy_ledger']['kept']" "800 < s['results']['energy_ledger']['first_crossing_time'] < 900"
+         "s['results']['energy_ledger']['first_crossing_time'] == s['results']['time_reached']"
+         "s['results']['energy_ledger']['balance'] == 'E(t) - E(0)'" "'crossed the tolerance' in s['error']")
+springs_app_test(NAME ex3.drift_split_step_keeps APP ex3_micro ARGS ${long_slide}
+  CHECKS "s['status'] == 'completed'" "s['parameters']['contact'] == 'split-step'"
+         "s['parameter_sources']['contact'] == 'default'" "s['parameters']['start_x'] == 500"
+         "s['results']['contact_rule'] == 'split-step'" "s['results']['energy_ledger']['kept']"
+         "s['results']['energy_ledger']['max_drift'] < 2e-3" "s['results']['energy_ledger']['first_crossing_time'] is None"
+         "s['time_reached'] == 1500" "'notes' not in s")
+springs_app_test(NAME ex3.drift_allowed APP ex3_micro ARGS ${long_slide} --contact mirror --allow-drift
+  CHECKS "s['status'] == 'completed'" "s['time_reached'] == 1500" "s['parameters']['allow_drift']"
+         "not s['results']['energy_ledger']['kept']" "s['results']['energy_ledger']['max_drift'] > 0.05"
+         "len(s['notes']) == 1" "'energy drift' in s['notes'][0] and '--allow-drift' in s['notes'][0]")
+springs_app_test(NAME ex3.drift_tolerance_scenario APP ex3_micro ARGS --scenario ${CMAKE_CURRENT_SOURCE_DIR}/contact_mirror.toml
+  CHECKS "s['parameter_sources']['contact'] == 'scenario'" "s['parameters']['contact'] == 'mirror'"
+         "s['parameters']['drift_tolerance'] == 0.1" "s['results']['energy_ledger']['tolerance'] == 0.1"
+         "s['results']['contact_rule'] == 'mirror'")
+springs_app_test(NAME ex3.bad_contact APP ex3_micro ARGS --contact bounce EXPECT_CODE 2
+  STDERR_REGEX "option --contact: value 'bounce' is not allowed \\(allowed: mirror, time-of-impact, split-step\\)\n" NO_OUTPUT)
+springs_app_test(NAME ex3.bad_start_x APP ex3_micro ARGS --start-x 14 EXPECT_CODE 2
+  STDERR_REGEX "option --start-x: value 14.* puts the object beyond the floor .allowed: .0.0+, 8.3" NO_OUTPUT)
+springs_app_test(NAME ex3.bad_drift_tolerance APP ex3_micro ARGS --drift-tolerance 0 EXPECT_CODE 2
+  STDERR_REGEX "option --drift-tolerance: value 0 is not allowed .allowed: .0, 1..\n" NO_OUTPUT)
 
 # ---- ex4 ------------------------------------------------------------------------------------------
 springs_app_test(NAME ex4.part_a APP ex4_macro ARGS --scenario ${S}/ex4a_damped.toml
@@ -154,9 +188,17 @@ springs_app_test(NAME ex4.part_b APP ex4_macro ARGS --part b
          "s['results']['b']['stability']['substeps'] == 2" "s['results']['b']['end'] == 'left_surface'")
 springs_app_test(NAME ex4.part_b_unstable_refused APP ex4_macro ARGS --part b --dt 0.006 --substeps 1
   EXPECT_CODE 2 STDERR_REGEX "dt/substeps = 0.006 is not below the leapfrog stability limit 0.0052" NO_OUTPUT)
-springs_app_test(NAME ex4.part_b_backward_euler_large_dt APP ex4_macro ARGS --part b --integrator backward-euler --dt 0.05 --substeps 1
+# Backward Euler at ten times the step is stable, but its numerical damping takes 19 % of E(0)
+# in the first step, which the energy books see: the run goes on only with --allow-drift, and
+# the summary names the integrator as the likely cause.
+springs_app_test(NAME ex4.part_b_backward_euler_large_dt APP ex4_macro ARGS --part b --integrator backward-euler --dt 0.05 --substeps 1 --allow-drift
   CHECKS "s['results']['b']['stability']['integrator'] == 'backward-euler'" "s['results']['b']['stability']['substeps'] == 1"
-         "s['results']['b']['stability']['dt_limit'] is None" "s['results']['b']['end'] == 'left_surface'")
+         "s['results']['b']['stability']['dt_limit'] is None" "s['results']['b']['end'] == 'left_surface'"
+         "s['status'] == 'completed'" "not s['results']['b']['energy_ledger']['kept']"
+         "'the integrator backward-euler does not keep energy' in s['notes'][0]")
+springs_app_test(NAME ex4.part_b_backward_euler_drift APP ex4_macro ARGS --part b --integrator backward-euler --dt 0.05 --substeps 1
+  EXPECT_CODE 3 STDERR_REGEX "energy drift \\(b\\): .* it crossed the tolerance at t = 0.05; likely cause: the integrator backward-euler"
+  CHECKS "s['status'] == 'energy drift'" "s['results']['b']['end'] == 'energy_drift'")
 springs_app_test(NAME ex4.part_b_verlet_auto APP ex4_macro ARGS --part b --integrator verlet --dt auto
   CHECKS "s['parameter_sources']['dt'] == 'auto'" "s['results']['b']['stability']['substeps'] == 1"
          "abs(s['results']['b']['settings']['dt'] - 0.5 * s['results']['b']['stability']['dt_limit']) < 1e-9"
@@ -192,7 +234,7 @@ springs_app_test(NAME bonus1.micro APP bonus1_slide3d ARGS --scenario ${S}/bonus
          "s['results']['energy']['max_total_drift_relative_to_initial_kinetic'] < 2e-3")
 # One layer on cylinders is the 2D run of ex4a (tests/experiments/test_slide3d.cpp checks it to round-off).
 springs_app_test(NAME bonus1.cylinders_one_layer APP bonus1_slide3d ARGS --floor cylinders --layers 1
-  CHECKS "s['parameters']['floor'] == 'cylinders'" "s['results']['contacts'] == 29" "abs(s['results']['friction']['mu'] - 0.167841) < 1e-5")
+  CHECKS "s['parameters']['floor'] == 'cylinders'" "s['results']['contacts'] == 27" "abs(s['results']['friction']['mu'] - 0.158517) < 1e-5")
 springs_app_test(NAME bonus1.direction_45 APP bonus1_slide3d ARGS --direction 45 --circles 40 --floor-depth 40 --layout positions
   CHECKS "abs(s['results']['direction_of_travel'][0] - 0.5 ** 0.5) < 1e-12" "s['results']['friction']['trusted']"
          "s['parameters']['layout'] == 'positions'")
@@ -256,7 +298,7 @@ endif()
 # the momentum ledger closes to round-off (1e-9 of M g t, far above the ~1e-12 it reaches), the
 # first apparent restitution is below 1 (the net takes energy) and the first impact is at
 # t = sqrt(2 H / g) = 0.553 s for H = 1.5 m (plus the few ms until a particle is inside the marble).
-springs_app_test(NAME bonus2.default_first_bounces APP bonus2_marble ARGS --t-end 3 --no-static
+springs_app_test(NAME bonus2.default_first_bounces APP bonus2_marble ARGS --t-end 3 --no-static --contact mirror
   CHECKS "s['status'] == 'completed'" "s['results']['bounce_count'] >= 2"
          "0.2 < s['results']['bounces'][0]['apparent_restitution'] < 1"
          "abs(s['results']['bounces'][0]['impact_time'] - 0.553) < 0.03"
@@ -264,11 +306,25 @@ springs_app_test(NAME bonus2.default_first_bounces APP bonus2_marble ARGS --t-en
          "s['results']['ledgers']['max_momentum_residual'] < 1e-9 * s['results']['ledgers']['momentum_scale']"
          "s['results']['ledgers']['exact_quadrature']" "s['results']['contact']['max_step_fraction'] < 0.05"
          "s['stability']['auto']" "s['stability']['dt'] <= s['stability']['no_tunnelling_dt_auto']")
+# The same under the default split-step rule: the split steps evaluate the force at contact
+# instants the ledger does not see, so the momentum books close only to second order in dt per
+# split step (7.7e-5 of M g t over the 20 s default run; 1e-3 allows 13 times that), while the
+# energy books (without the discrete contact's own energy) stay within 1 % of E(0).
+springs_app_test(NAME bonus2.split_step_first_bounces APP bonus2_marble ARGS --t-end 3 --no-static
+  CHECKS "s['status'] == 'completed'" "s['parameters']['contact'] == 'split-step'" "s['results']['contact']['rule'] == 'split-step'"
+         "abs(s['results']['bounces'][0]['impact_time'] - 0.553) < 0.03" "0.3 < s['results']['largest_sag'] < 0.8"
+         "not s['results']['ledgers']['exact_quadrature']"
+         "s['results']['ledgers']['max_momentum_residual'] < 1e-3 * s['results']['ledgers']['momentum_scale']"
+         "s['results']['energy_ledger']['kept']" "s['results']['energy_ledger']['max_drift'] < 0.01"
+         "s['results']['energy_ledger']['balance'] == 'E(t) + dissipated(t) - E(0)'")
+springs_app_test(NAME bonus2.bad_contact APP bonus2_marble ARGS --contact split EXPECT_CODE 2
+  STDERR_REGEX "option --contact: value 'split' is not allowed \\(allowed: mirror, time-of-impact, split-step\\)" NO_OUTPUT)
 # The undamped, elastic variant: nothing dissipated, the energy kept to 1 % over 2 s.
 springs_app_test(NAME bonus2.elastic_scenario APP bonus2_marble ARGS --scenario ${S}/bonus2_elastic.toml --t-end 2 --no-static
   CHECKS "s['parameter_sources']['kd'] == 'scenario'" "s['results']['ledgers']['damping_loss'] == 0"
          "s['results']['ledgers']['contact_loss'] == 0"
-         "s['results']['ledgers']['max_energy_residual_relative'] < 0.01")
+         "s['results']['ledgers']['max_energy_residual_relative'] < 0.01"
+         "s['results']['energy_ledger']['balance'] == 'E(t) - E(0)'" "s['results']['energy_ledger']['max_drift'] < 2e-3")
 # A small net settles; the static solve agrees with the end of the run within the tolerance the
 # dynamics reach (the marble's remaining swing plus the penalty's penetration).
 springs_app_test(NAME bonus2.small_net_static APP bonus2_marble
@@ -319,10 +375,19 @@ springs_app_test(NAME stale.ex1 APP ex1_random ARGS --steps 10 STALE CHECKS "s['
 springs_app_test(NAME stale.failed_rerun APP ex2_spring ARGS --part a --dt 0.5 --force STALE EXPECT_CODE 3
   STDERR_REGEX "runaway energy|non-finite state" CHECKS "s['status'] == 'failed'")
 # Runaway energy in a damped scene without NaN (the issue's example): exit 3, never "completed".
+# Under the mirror rule every step is a full leap-frog step above the limit, and the energy runs
+# away by t = 0.35 (--allow-drift: its books cross 5 % a few steps before the runaway guard
+# sees it); the split-step rule (the default) takes the steps with contacts in shorter
+# sub-steps and the same run stays bounded, but its energy books cross 5 % at t = 5.2, and the
+# run stops there naming the step above the stability limit.
 springs_app_test(NAME runaway.ex4_part_b_forced APP ex4_macro
-  ARGS --part b --dt 0.006 --substeps 1 --force --circles 200 EXPECT_CODE 3
+  ARGS --part b --dt 0.006 --substeps 1 --force --circles 200 --contact mirror --allow-drift EXPECT_CODE 3
   STDERR_REGEX "runaway energy at step [0-9]+ .*above the estimated stability limit"
   CHECKS "s['status'] == 'failed'" "s['failed_part'] == 'b'")
+springs_app_test(NAME runaway.ex4_part_b_forced_drift APP ex4_macro
+  ARGS --part b --dt 0.006 --substeps 1 --force --circles 200 EXPECT_CODE 3
+  STDERR_REGEX "energy drift \\(b\\): .*likely cause: dt = 0.006 is above the estimated stability limit 0.0052"
+  CHECKS "s['status'] == 'energy drift'" "s['results']['b']['end'] == 'energy_drift'")
 # The likely cause names the step against the limit, and only what the scene has: above the limit
 # in a scene with springs (ex2) and in one without (ex1, whose drag 10 puts leap-frog's limit at
 # 2 m/c = 0.2), and an integrator with no stable step (euler on an undamped spring).

@@ -76,6 +76,7 @@ TEST_CASE("A particle already moving outward is moved out but not reflected", "[
 TEST_CASE("After apply no particle is inside a circle, even in the overlaps", "[circle_surface]") {
   CircleSurfaceDefinition d;
   d.count = 16;
+  d.contact = ContactRule::mirror;  // the exercise's rule, which resolves particles found inside
   CircleSurface surface = make_circle_surface(d);
   Random random(7);
   ParticleSystem2 s(2000);

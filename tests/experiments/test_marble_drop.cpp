@@ -17,9 +17,11 @@ using Catch::Matchers::WithinRel;
 namespace {
 
 /// A small net for the run tests: 11 x 11 particles 0.1 apart (a 1 m net), a 0.3 kg marble of
-/// radius 0.2 dropped from 0.5 m.
+/// radius 0.2 dropped from 0.5 m, under the exercise's mirror contact: the ledgers' tests replay
+/// the integrator's own quadrature, which a split step (the default rule) hides from the observer.
 scenes::NetDefinition small_net() {
   scenes::NetDefinition d;
+  d.contact = ContactRule::mirror;
   d.n = 11;
   d.spacing = 0.1;
   d.particle_mass = 0.005;
@@ -113,7 +115,7 @@ TEST_CASE("marble drop: the energy books close to second order in dt, undamped o
   };
   for (const Case& c : {Case{"undamped, elastic", 0.0, 0.0, 1.0, 1.0}, Case{"damped, e = 0.5", 0.3, 0.05, 0.5, 2.0}}) {
     CAPTURE(c.name);
-    scenes::NetDefinition d = small_net();
+    scenes::NetDefinition d = small_net();  // the mirror rule, whose discrete contact adds energy
     d.kd = c.kd;
     d.drag = c.drag;
     d.restitution = c.restitution;
@@ -134,6 +136,47 @@ TEST_CASE("marble drop: the energy books close to second order in dt, undamped o
       CHECK(coarse.last.damping_loss + coarse.last.contact_loss > 0.2 * e0);
     }
   }
+}
+
+TEST_CASE("marble drop: the drift books are the energy books without the contact's own energy") {
+  // result.energy books E(t) + W_damping + W_contact - E(0) and leaves out E_contact, the energy
+  // the discrete contact added: so at every sample its residual minus E_contact is the full
+  // books' balance - balance(0), whose largest size is max_energy_residual (identical sums, up to
+  // rounding of E(0) ~ 10: 1e-12). Under the mirror rule E_contact is what the drift is made of;
+  // under split-step (no position moves) it is zero and the drift books close to the step's
+  // O(dt^2) (measured: 1/40 of the mirror's drift here; 1/4 leaves room for the contact sequence).
+  scenes::NetDefinition d = small_net();
+  d.kd = 0.0;
+  d.drag = 0.0;
+  const auto mirror = drop(d, IntegratorKind::leapfrog, 1.0);
+  d.contact = ContactRule::split_step;
+  const auto split = drop(d, IntegratorKind::leapfrog, 1.0);
+  REQUIRE(mirror.bounces.size() >= 1);
+  CHECK_FALSE(mirror.energy.dissipative());
+  CHECK(mirror.energy.initial() == mirror.first.energies.total());
+  CHECK(std::abs(mirror.energy.residual() - mirror.last.contact_discretisation) <= mirror.max_energy_residual + 1e-12);
+  CHECK(std::abs(mirror.last.contact_discretisation) > 2.0 * mirror.max_energy_residual);  // not vacuous
+  CHECK(split.last.contact_discretisation == 0.0);
+  CHECK(split.max_energy_residual == Approx(split.energy.max_relative_residual() * split.energy.initial()).epsilon(1e-9));
+  CHECK(split.energy.max_relative_residual() < 0.25 * mirror.energy.max_relative_residual());
+  CHECK(split.energy.kept());
+  CHECK_FALSE(split.drifted);
+  CHECK(mirror.ledger_exact);
+  CHECK_FALSE(split.ledger_exact);  // the split steps' forces at contact instants are not seen
+  // A tolerance below the drift stops the run at the sample that crossed it.
+  experiments::MarbleDropSettings st;
+  st.t_end = 1.0;
+  st.dt = experiments::tunnelling_time_step(d);
+  st.drift_tolerance = 0.5 * split.energy.max_relative_residual();
+  st.stop_on_drift = true;
+  auto sc = experiments::make_marble_drop(d, st);
+  LeapFrog lf;
+  const auto stopped = experiments::run_marble_drop(sc, lf, st, [](const auto&, const auto&, const auto&) {});
+  CHECK(stopped.drifted);
+  CHECK_FALSE(stopped.energy.kept());
+  CHECK(stopped.run.status == RunStatus::stopped);
+  CHECK(stopped.run.time == stopped.energy.first_crossing_time());
+  CHECK(stopped.run.time < split.energy.max_residual_time() + 1e-12);
 }
 
 TEST_CASE("marble drop: fixed border particles never move, with every integrator") {

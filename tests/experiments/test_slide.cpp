@@ -10,6 +10,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 using namespace springs;
@@ -55,12 +56,58 @@ TEST_CASE("Exercise 3 with kd = 0 keeps the total energy", "[sliding][energy]") 
   const auto r = slide(d, 0.002, 10.0);
   REQUIRE(r.run.time > 1.0);  // it slid for a while before leaving the 16 circles
   REQUIRE(r.end == "left_surface");
-  // Collisions are elastic and kd = 0, so only the integrator and the mirror moves change E_tot.
+  // Collisions are elastic and kd = 0, so only the integrator and the contact rule change E_tot.
   // Leap-frog keeps a shadow energy within O((omega_max dt)^2) = (26.8 x 0.002)^2 = 2.9e-3 of
-  // the vibrational energy, which stays below 15 % of the initial kinetic energy E_k0 here; each
-  // mirror move changes the potential by about m g v_n dt. Together about 5e-4 E_k0, so the
-  // bound 2e-3 E_k0 has a margin of 4 (measured: 1.4e-4 E_k0 here).
+  // the vibrational energy, which stays below 15 % of the initial kinetic energy E_k0 here; a
+  // mirror move (the exercise's rule) changes the potential by about m g v_n dt, the split step
+  // (the default) errs by O(dt^2) per contact. Together at most about 5e-4 E_k0, so the bound
+  // 2e-3 E_k0 has a margin of 4.
   CHECK(r.max_energy_drift < 2e-3 * r.initial.kinetic);
+  // The ledger keeps the same books: E(t) - E(0) at every dt, relative to E(0).
+  CHECK(r.ledger.balance() == std::string("E(t) - E(0)"));
+  CHECK(r.ledger.max_relative_residual() * r.ledger.initial() == Approx(r.max_energy_drift).epsilon(1e-12));
+  CHECK(r.ledger.kept());
+  CHECK(r.ledger.samples() == std::lround(r.run.time / 0.002) + 1);
+}
+
+TEST_CASE("The slide's energy books with damping close to the trapezoid rule's second order", "[sliding][energy][ledger]") {
+  // A damped object spinning in free space (g = 0, well above the floor: no contact): the spin
+  // stretches the springs, the damping (kd = 1) takes the vibration's energy. The same
+  // trajectory (integrator step h = 5e-4) is booked at intervals I = 0.04, 0.02, 0.01 (dt with
+  // 80, 40, 20 substeps), so the dissipated tallies differ by the trapezoid rule's error alone:
+  // by Euler-Maclaurin D(I) - D_exact = (I^2/12) (P'(T) - P'(0)) + O(I^4), so
+  // (D(I) - D(I/2)) / (D(I/2) - D(I/4)) = 4, order 2 (measured: log2 = 2.09 at T = 5; 0.15 allows
+  // for the O(I^4) term and fails first order by far).
+  const auto books = [](double interval) {
+    scenes::SlidingObjectDefinition d;
+    d.g = 0.0;
+    d.v0 = 0.0;
+    d.spin = 3.0;
+    d.kd = 1.0;
+    d.drop_height = 5.0;  // the corners sweep 3.8 from the centre; the floor is 6.5 below it
+    experiments::SlideSettings s;
+    s.step.dt = interval;
+    s.step.substeps = std::lround(interval / 5e-4);
+    s.t_end = 5.0;
+    return experiments::run_slide<2, CircleSurface>(d, s, experiments::plan_slide_time_step<2, CircleSurface>(d, s));
+  };
+  const auto coarse = books(0.04), middle = books(0.02), fine = books(0.01);
+  REQUIRE(fine.contacts == 0);
+  REQUIRE(fine.run.time == Approx(5.0));
+  CHECK(fine.ledger.dissipative());
+  CHECK(fine.ledger.balance() == std::string("E(t) + dissipated(t) - E(0)"));
+  const double order = std::log2((coarse.ledger.dissipated() - middle.ledger.dissipated()) /
+                                 (middle.ledger.dissipated() - fine.ledger.dissipated()));
+  CHECK(order == Approx(2.0).margin(0.15));
+  // The dissipated energy is the energy lost: what is left of the residual is leap-frog's, whose
+  // damping force F(X^n, V^{n-1/2}) sees velocities half a step old. For a vibration at omega
+  // the power kd sdot^2 it applies is then off by at most 2 kd |sdot| |sddot| h/2 = omega h P,
+  // so the books close to omega_max h D = 26.8 x 5e-4 x 131 = 1.75 (measured: 0.037); a power
+  // booked at the wrong velocities (the half-step ones) or counted twice would be off by O(D).
+  const double bound = fine.step.estimate.omega_max * 5e-4 * fine.ledger.dissipated();
+  CHECK(fine.ledger.dissipated() > 0.1 * fine.ledger.initial());  // the damping did take energy
+  CHECK(std::abs(fine.ledger.residual()) < bound);
+  CHECK(fine.ledger.kept());
 }
 
 TEST_CASE("A smooth surface (two huge circles) gives a friction coefficient close to 0", "[sliding][friction]") {

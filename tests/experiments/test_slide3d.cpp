@@ -130,6 +130,7 @@ TEST_CASE("A reflection on a sphere keeps the speed, mirrors the normal componen
           "[sphere_floor]") {
   CircleSurfaceDefinition row;
   row.count = 1;
+  row.contact = ContactRule::mirror;  // the exercise's rule (sections 3.9.4-3.9.5)
   SphereFloor f = make_sphere_floor(row, 1);  // one sphere of R = 1 at the origin
   ParticleSystem3 s(1, 2.0);
   const Vector3 n = Vector3(0.3, 0.8, -0.5).normalized();
@@ -191,6 +192,7 @@ TEST_CASE("The sphere look-up matches brute force and visits O(1) candidates wha
 TEST_CASE("After apply no particle is inside a sphere, even in the overlaps", "[sphere_floor]") {
   CircleSurfaceDefinition d;
   d.count = 12;
+  d.contact = ContactRule::mirror;  // the exercise's rule, which resolves particles found inside
   SphereFloor f = make_sphere_floor(d, 6);
   Random random(7);
   ParticleSystem3 s(3000);
@@ -262,6 +264,9 @@ TEST_CASE("The 3D stability limit is within 5 % of a direct bisection (ks = 1000
   d.g = 10.0;
   d.surface.radius = 0.75;
   d.v0 = 10.0;
+  // The mirror contact: every step the plain leap-frog step whose limit the estimate gives (the
+  // split-step rule would take the steps with a contact in shorter sub-steps).
+  d.surface.contact = ContactRule::mirror;
   const auto est = scenes::sliding_object_stability(scenes::make_sliding_object<3, SphereFloor>(d));
   auto blows_up = [&](double dt) {
     auto m = scenes::make_sliding_object<3, SphereFloor>(d);

@@ -166,6 +166,9 @@ TEST_CASE("fused leap-frog step with a floor equals kick, drift, contacts, force
   d.v0 = 7.0;
   d.vy0 = -2.0;
   d.kd = 0.5;
+  // A per-particle contact rule, the exercise's mirror: the split-step rule (the definitions'
+  // default) takes a step of its own, split at the contacts (tests/colliders/test_contact_rules.cpp).
+  d.surface.contact = ContactRule::mirror;
   SECTION("2D, circles") { check_fused_slide<2, CircleSurface>(d); }
   d.layers = 4;  // the ex4 / bonus 1 object, 8 x 4 x 4
   SECTION("3D, spheres") { check_fused_slide<3, SphereFloor>(d); }
