@@ -78,6 +78,7 @@ class Run {
     results_ = to_json(r);
     results_schema_ = schema_of(r);
     answers_ = answer_lines(r);
+    missing_ = io::missing_answers(r);
   }
 
   /// The results of one part of a run (results.<part>), in the order the parts ran.
@@ -87,6 +88,7 @@ class Run {
     results_schema_.push_back(
         Json{{"name", name}, {"kind", "group"}, {"description", "part " + name}, {"fields", schema_of(r)}});
     for (const auto& line : answer_lines(r, name + ".")) answers_.push_back(line);
+    for (auto& m : io::missing_answers(r, name + ".")) missing_.push_back(std::move(m));
   }
 
   /// Frames of the run, drawn by `recorder` (any of the apps' recorders: finish(run_seconds)
@@ -175,27 +177,41 @@ class Run {
   /// Ends a run that reached its end: closes every file (a failed write throws and the summary
   /// is not written), waits for the frames, writes schema.json and summary.json, and prints the
   /// answers, the status and the files written. Returns the exit code: 0, or 3 for an energy
-  /// drift not allowed (energy_check), or the interrupted code.
+  /// drift not allowed (energy_check) or for answers without a value (status "incomplete",
+  /// io::missing_answers), or the interrupted code.
   int finish(double run_seconds = 0.0) {
     close_files();
     finish_frames(run_seconds);
     if (status_.empty()) set_status(RunStatus::completed);
     const bool drift_failed = drift_failed_ && !interrupted_;
     if (!drift_notes_.empty()) status_["notes"] = drift_notes_;
+    const std::string ended = status_["status"].get<std::string>();
+    const bool incomplete = !drift_failed && (ended == "completed" || ended == "stopped") && !missing_.empty();
+    std::string missing_text;
+    for (const auto& name : missing_) missing_text += (missing_text.empty() ? "" : ", ") + name;
     if (drift_failed) {
       status_["status"] = "energy drift";
       status_["error"] = drift_notes_.front();
+    } else if (incomplete) {  // the simulation ended as planned, but not every answer has a value
+      status_["status"] = "incomplete";
+      status_["simulation_ended"] = ended;
+      status_["missing_answers"] = missing_;
     }
     write_schema();
     write_summary();
     std::cout << "answers:\n";
     for (const auto& line : answers_) std::cout << line << "\n";
     std::cout << "status: " << status_["status"].get<std::string>() << "\n";
+    if (incomplete) {
+      std::cerr << app_ << ": incomplete: no value for " << missing_text
+                << " (the run ended as planned but could not measure it; the answer in words says what it saw)\n";
+    }
     std::cout << "wrote";
     for (const auto& f : files_) std::cout << " " << (folder_ / f.name).string();
     std::cout << " " << (folder_ / "schema.json").string() << " " << (folder_ / "summary.json").string() << "\n";
     if (drift_failed) std::cerr << app_ << ": " << drift_notes_.front() << "\n";
-    return interrupted_ ? exit_interrupted : drift_failed ? exit_run_failed : exit_ok;
+    if (interrupted_) return exit_interrupted;
+    return drift_failed || incomplete ? exit_run_failed : exit_ok;
   }
 
  private:
@@ -282,6 +298,7 @@ class Run {
   Json results_schema_ = Json::array();
   Json frames_ = Json::object();
   std::vector<std::string> answers_;
+  std::vector<std::string> missing_;  ///< answers without a value (io::missing_answers)
   std::deque<File> files_;  // a deque: the writers handed out stay where they are
   std::vector<Frames> recorders_;
   bool interrupted_ = false;

@@ -101,9 +101,13 @@ springs_app_test(NAME ex2.unstable_dt_refused APP ex2_spring ARGS --part a --dt 
   STDERR_REGEX "--dt 0.5 is not below the stability limit 0.447214 of leapfrog.*--force to run anyway" NO_OUTPUT)
 springs_app_test(NAME ex2.euler_refused APP ex2_spring ARGS --part a --integrator euler EXPECT_CODE 2
   STDERR_REGEX "--dt 0.001 is not below the stability limit 0 of euler" NO_OUTPUT)
-springs_app_test(NAME ex2.dt_auto_rk4 APP ex2_spring ARGS --part a --t-end 3 --dt auto --integrator rk4
+# Half of RK4's limit samples the motion 4.4 times a period, too coarsely for the period's
+# turning points: the run ends as planned, but without that answer, and says so (exit 3).
+springs_app_test(NAME ex2.dt_auto_rk4 APP ex2_spring ARGS --part a --t-end 3 --dt auto --integrator rk4 EXPECT_CODE 3
+  STDERR_REGEX "incomplete: no value for a.period_numeric"
   CHECKS "s['parameter_sources']['dt'] == 'auto'" "abs(s['parameters']['dt'] - 0.5 * 2 * 2 ** 0.5 / 20 ** 0.5) < 1e-6"
-         "abs(s['stability']['dt_limit'] - 2 * 2 ** 0.5 / 20 ** 0.5) < 1e-6" "s['status'] == 'completed'")
+         "abs(s['stability']['dt_limit'] - 2 * 2 ** 0.5 / 20 ** 0.5) < 1e-6" "s['status'] == 'incomplete'"
+         "s['simulation_ended'] == 'completed'" "s['missing_answers'] == ['a.period_numeric']")
 springs_app_test(NAME ex2.blow_up_reported APP ex2_spring ARGS --part a --dt 0.5 --force EXPECT_CODE 3
   STDERR_REGEX "runaway energy at step [1-9][0-9]* .t = [0-9.e+-]+.: total energy .*above the estimated stability limit 0.447"
   CHECKS "s['status'] == 'failed'" "s['failed_at_step'] > 0")

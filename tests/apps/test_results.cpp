@@ -148,3 +148,49 @@ TEST_CASE("a row wider than the row buffer is refused, not written past it", "[r
   io::CsvRowVisitor v(values, 4);
   CHECK_THROWS_AS(describe(v, demo::TooWide{}), std::logic_error);
 }
+
+namespace demo {
+
+struct Part {
+  double value = 1.0;
+  std::optional<double> when;
+};
+template <class F>
+void describe(F& f, const Part& p) {
+  f.answer("value", p.value, "1", "a value");
+  f.answer("when", p.when, "time", "a time that may not have come");
+}
+
+struct Answers {
+  double mu = 0.2, mu_error = 0.01;
+  std::string answer = "in words";
+  std::vector<Part> parts = {{}, {}};
+  std::optional<Part> late;
+  double not_an_answer = std::nan("");
+};
+template <class F>
+void describe(F& f, const Answers& a) {
+  f.answer("mu", a.mu, a.mu_error, "1", "a coefficient");
+  f.answer("answer", a.answer, "", "in words");
+  f.list("parts", a.parts, "the parts");
+  f.optional("late", a.late, "present sometimes");
+  f.field("not_an_answer", a.not_an_answer, "1", "a field may be NaN");
+}
+
+}  // namespace demo
+
+TEST_CASE("missing answers are named: NaN numbers or errors, empty optionals and texts, in lists and groups",
+          "[results]") {
+  demo::Answers a;
+  a.parts[0].when = 2.0;
+  CHECK(io::missing_answers(a) == std::vector<std::string>{"parts[1].when"});  // a plain NaN field is no answer
+  a.mu_error = std::nan("");
+  a.answer.clear();
+  a.parts[0].value = INFINITY;
+  a.late = demo::Part{std::nan(""), 1.0};
+  CHECK(io::missing_answers(a, "b.") ==
+        std::vector<std::string>{"b.mu", "b.answer", "b.parts[0].value", "b.parts[1].when", "b.late.value"});
+  a = demo::Answers{};
+  a.parts.clear();
+  CHECK(io::missing_answers(a).empty());
+}

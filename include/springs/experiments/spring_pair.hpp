@@ -388,7 +388,7 @@ struct DecayPoint {
 template <class F>
 void describe(F& f, const DecayPoint& p) {
   f.field("dt", p.dt, "time", "time step");
-  f.field("decay_time_numeric", p.decay_time, "time", "time for the amplitude to fall to the fraction");
+  f.answer("decay_time_numeric", p.decay_time, "time", "time for the amplitude to fall to the fraction");
   f.field("decay_time_analytic", p.analytic, "time", "ln(1/fraction) m/kd");
   f.field("relative_error", p.relative_error, "1", "(numeric - analytic) / analytic");
   f.field("decay_rate_numeric", p.decay_rate, "1/time", "rate of the turning points' exponential decay");

@@ -31,6 +31,7 @@
 
 #include <springs/io/csv_writer.hpp>
 
+#include <cmath>
 #include <cstddef>
 #include <optional>
 #include <stdexcept>
@@ -48,6 +49,12 @@ template <class S, class F, class = void>
 struct is_inline_group : std::false_type {};
 template <class S, class F>
 struct is_inline_group<S, F, std::void_t<decltype(std::declval<const S&>()(std::declval<F&>()))>> : std::true_type {};
+
+/// Is `T` a std::optional (of a number: a field that may have no value)?
+template <class T>
+struct is_optional_value : std::false_type {};
+template <class T>
+struct is_optional_value<std::optional<T>> : std::true_type {};
 
 }  // namespace detail
 
@@ -125,6 +132,67 @@ void write_row(CsvWriter& csv, const Row& row) {
 template <class Row>
 void open_table(CsvWriter& csv, const std::string& path, const Row& prototype = Row{}) {
   csv.open(path, csv_columns(prototype));
+}
+
+/// Collects the answers of a result that have no value: a number that is NaN or infinite (or
+/// whose error is), an empty std::optional, an empty text. A run whose answers are missing has
+/// not answered, whatever else it did (apps end it with a status naming them).
+class MissingAnswerVisitor {
+ public:
+  explicit MissingAnswerVisitor(std::string prefix = "") : prefix_(std::move(prefix)) {}
+  std::vector<std::string> names;  ///< dotted names, e.g. "c.by_dt[2].decay_time_numeric"
+
+  template <class T>
+  void field(const char*, const T&, const char*, const char*) {}
+  template <class T>
+  void answer(const char* name, const T& value, const char*, const char*) {
+    if (!has_value(value)) names.push_back(prefix_ + name);
+  }
+  void answer(const char* name, double value, double error, const char*, const char*) {
+    if (!has_value(value) || !has_value(error)) names.push_back(prefix_ + name);
+  }
+  template <class S>
+  void group(const char* name, const S& sub, const char*) {
+    MissingAnswerVisitor g(prefix_ + name + ".");
+    describe_group(g, sub);
+    names.insert(names.end(), g.names.begin(), g.names.end());
+  }
+  template <class S>
+  void list(const char* name, const std::vector<S>& items, const char*) {
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      MissingAnswerVisitor g(prefix_ + name + "[" + std::to_string(i) + "].");
+      describe(g, items[i]);
+      names.insert(names.end(), g.names.begin(), g.names.end());
+    }
+  }
+  /// An optional group is left out when empty, by design: only its answers when present count.
+  template <class S>
+  void optional(const char* name, const std::optional<S>& item, const char* description) {
+    if (item) group(name, *item, description);
+  }
+
+ private:
+  template <class T>
+  static bool has_value(const T& value) {
+    if constexpr (std::is_floating_point_v<T>) {
+      return std::isfinite(value);
+    } else if constexpr (std::is_convertible_v<T, std::string>) {
+      return !std::string(value).empty();
+    } else if constexpr (detail::is_optional_value<T>::value) {
+      return value.has_value() && has_value(*value);
+    } else {
+      return true;  // integers, flags, vectors: always a value
+    }
+  }
+  std::string prefix_;
+};
+
+/// The answers of `r` that have no value (MissingAnswerVisitor), by dotted name below `prefix`.
+template <class R>
+std::vector<std::string> missing_answers(const R& r, const std::string& prefix = "") {
+  MissingAnswerVisitor v(prefix);
+  describe(v, r);
+  return v.names;
 }
 
 }  // namespace springs::io
