@@ -179,18 +179,17 @@ void describe(F& f, const Answers& a) {
 
 }  // namespace demo
 
-TEST_CASE("missing answers are named: NaN numbers or errors, empty optionals and texts, in lists and groups",
+TEST_CASE("missing answers are named: NaN numbers or errors and empty texts, in lists and groups; an empty optional "
+          "is an answer",
           "[results]") {
   demo::Answers a;
-  a.parts[0].when = 2.0;
-  CHECK(io::missing_answers(a) == std::vector<std::string>{"parts[1].when"});  // a plain NaN field is no answer
+  CHECK(io::missing_answers(a).empty());  // a NaN field is no answer; "when" is empty: it did not happen
+  a.parts[0].when = std::nan("");          // present, but no number
+  CHECK(io::missing_answers(a) == std::vector<std::string>{"parts[0].when"});
   a.mu_error = std::nan("");
   a.answer.clear();
-  a.parts[0].value = INFINITY;
-  a.late = demo::Part{std::nan(""), 1.0};
+  a.parts[1].value = INFINITY;
+  a.late = demo::Part{std::nan(""), std::nullopt};
   CHECK(io::missing_answers(a, "b.") ==
-        std::vector<std::string>{"b.mu", "b.answer", "b.parts[0].value", "b.parts[1].when", "b.late.value"});
-  a = demo::Answers{};
-  a.parts.clear();
-  CHECK(io::missing_answers(a).empty());
+        std::vector<std::string>{"b.mu", "b.answer", "b.parts[0].when", "b.parts[1].value", "b.late.value"});
 }

@@ -615,7 +615,11 @@ void describe(F& f, const MarbleDropStudy& s) {
   f.field("largest_sag_time", r.largest_sag_time, "time", "when");
   f.list("bounces", r.bounces, "the bounces, each ended by a flight");
   f.answer("bounce_count", static_cast<long>(r.bounces.size()), "1", "bounces");
-  f.answer("settle_time", r.settle_time, "time", "after it the marble stays within the settle band (null: not settled)");
+  // Not settling by t_end is an answer (an undamped net never settles), not a missing one: an
+  // empty optional, which io::missing_answers accepts.
+  const std::optional<double> settle_time =
+      std::isfinite(r.settle_time) ? std::optional<double>(r.settle_time) : std::nullopt;
+  f.answer("settle_time", settle_time, "time", "after it the marble stays within the settle band (null: not settled)");
   f.field("settled", std::isfinite(r.settle_time), "", "the marble settled before the end");
   f.field("final_marble_y", r.last.marble_y, "length", "the marble's centre at the end");
   f.field("final_lowest_net_y", r.last.lowest_net_y, "length", "the lowest net point at the end");

@@ -135,8 +135,9 @@ void open_table(CsvWriter& csv, const std::string& path, const Row& prototype = 
 }
 
 /// Collects the answers of a result that have no value: a number that is NaN or infinite (or
-/// whose error is), an empty std::optional, an empty text. A run whose answers are missing has
-/// not answered, whatever else it did (apps end it with a status naming them).
+/// whose error is), an empty text. An empty std::optional is an answer ("it did not happen":
+/// the marble never settled), a present one is checked like a number. A run whose answers are
+/// missing has not answered, whatever else it did (apps end it with a status naming them).
 class MissingAnswerVisitor {
  public:
   explicit MissingAnswerVisitor(std::string prefix = "") : prefix_(std::move(prefix)) {}
@@ -179,7 +180,7 @@ class MissingAnswerVisitor {
     } else if constexpr (std::is_convertible_v<T, std::string>) {
       return !std::string(value).empty();
     } else if constexpr (detail::is_optional_value<T>::value) {
-      return value.has_value() && has_value(*value);
+      return !value.has_value() || has_value(*value);
     } else {
       return true;  // integers, flags, vectors: always a value
     }
