@@ -90,8 +90,10 @@ TEST_CASE("blow-up cause: run() names springs only in a scene with springs", "[s
   sprung.forces.get<SpringForce>().springs = SpringList::build(3, {Spring{0, 2, 1.0, 1.0, 0.0}});
   CHECK_THAT(blow_up_message(sprung), Contains("so look for a spring shrunk to zero length, or a force"));
 
-  // A SpringForce without springs is a scene without springs.
+  // A SpringForce without springs is a scene without springs (its list is built for the
+  // system's 2 particles, as SpringForce::accumulate asserts).
   Model<2, ForceSet<SpringForce, PoisonAt>> empty;
   empty.system.resize(2);
+  empty.forces.get<SpringForce>().springs = SpringList::build(2, {});
   CHECK_THAT(blow_up_message(empty), !Contains("spring"));
 }

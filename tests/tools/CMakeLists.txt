@@ -37,11 +37,15 @@ set_tests_properties(tools.plot_bonus3 PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 12
 # ---- tools/compare_runs.py: two runs of the same build give the same bytes ----
 # Every app's default run (and the sweeps) twice, every CSV and every summary value compared:
 # the runs are reproducible, and the tool that checks a change against the outputs before it works.
-get_filename_component(springs_compare_runs_py ${CMAKE_CURRENT_SOURCE_DIR}/../../tools/compare_runs.py ABSOLUTE)
-add_test(NAME tools.compare_runs_reproducible
-         COMMAND ${Python3_EXECUTABLE} ${springs_compare_runs_py} ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}
-                 --work ${CMAKE_CURRENT_BINARY_DIR}/compare_runs)
-set_tests_properties(tools.compare_runs_reproducible PROPERTIES TIMEOUT 300)
+# Not in a sanitizer build: there the full default runs take longer than the timeout, and the same
+# code runs reproducibly in the optimised build; the sanitizers see the apps in the app tests.
+if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  get_filename_component(springs_compare_runs_py ${CMAKE_CURRENT_SOURCE_DIR}/../../tools/compare_runs.py ABSOLUTE)
+  add_test(NAME tools.compare_runs_reproducible
+           COMMAND ${Python3_EXECUTABLE} ${springs_compare_runs_py} ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/compare_runs)
+  set_tests_properties(tools.compare_runs_reproducible PROPERTIES TIMEOUT 300)
+endif()
 
 # ---- docs/apps.md: its tables of outputs are those the apps' schemas give today ----
 get_filename_component(springs_output_docs_py ${CMAKE_CURRENT_SOURCE_DIR}/../../tools/output_docs.py ABSOLUTE)
