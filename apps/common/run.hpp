@@ -4,8 +4,8 @@
 /// the CSV files and the frame recorders of the run, and ends the run in one place: on success
 /// (results, status, the console's answer block, the files written), on a blow-up (the files
 /// closed whole, the failure recorded, the summary written, exit 3), on energy books that left
-/// their tolerance (status "energy drift", the files whole, exit 3; with --allow-drift the status
-/// stands and the summary's notes say so) and on a signal (status "interrupted", what finished
+/// their tolerance (status "energy drift", the files whole, exit 3; with --allow-drift the run
+/// goes to its end, exit 0, with status "energy drift allowed" and the drift in the notes) and on a signal (status "interrupted", what finished
 /// kept).
 ///
 /// The summary's layout, the same for every app: the head (app, version, parameters and their
@@ -196,6 +196,10 @@ class Run {
       status_["status"] = "incomplete";
       status_["simulation_ended"] = ended;
       status_["missing_answers"] = missing_;
+    } else if (!drift_notes_.empty() && (ended == "completed" || ended == "stopped")) {
+      // --allow-drift ran it to its end (exit 0), but books that did not hold are not "completed"
+      status_["status"] = "energy drift allowed";
+      status_["simulation_ended"] = ended;
     }
     write_schema();
     write_summary();

@@ -150,8 +150,8 @@ springs_app_test(NAME ex3.bad_sweep_list APP ex3_micro ARGS --sweep --sweep-v0 3
 # (the long run of docs/contacts.md, cut to t = 1500): the mirror rule's O(dt) energy error per
 # contact adds up and crosses the 5 % tolerance at t = 885 (seed 1): status "energy drift", exit 3,
 # the CSV whole and ending at the crossing. Split-step keeps the same run to 0.06 % (its O(dt^2)
-# per contact; measured), so it completes; with --allow-drift the mirror run completes too and
-# its summary still says it drifted. Each takes under 2 s.
+# per contact; measured), so it completes; with --allow-drift the mirror run reaches t_end too
+# (exit 0) and its status says it drifted. Each takes under 2 s.
 set(long_slide --circles 1000 --v0 5 --stop-speed 0 --start-x 500 --t-end 1500 --seed 1)
 springs_app_test(NAME ex3.drift_mirror_stops APP ex3_micro ARGS ${long_slide} --contact mirror EXPECT_CODE 3
   STDERR_REGEX "energy drift: largest .E.t. - E.0.. = [0-9.]+ % of .E.0.. at t = [0-9.]+ .tolerance 5 %.; it crossed the tolerance at t = 8[0-9][0-9].[0-9]+; likely cause: the mirror contact rule.*use --contact split-step.*smaller --dt"
@@ -167,7 +167,7 @@ springs_app_test(NAME ex3.drift_split_step_keeps APP ex3_micro ARGS ${long_slide
          "s['results']['energy_ledger']['max_drift'] < 2e-3" "s['results']['energy_ledger']['first_crossing_time'] is None"
          "s['time_reached'] == 1500" "'notes' not in s")
 springs_app_test(NAME ex3.drift_allowed APP ex3_micro ARGS ${long_slide} --contact mirror --allow-drift
-  CHECKS "s['status'] == 'completed'" "s['time_reached'] == 1500" "s['parameters']['allow_drift']"
+  CHECKS "s['status'] == 'energy drift allowed'" "s['simulation_ended'] == 'completed'" "s['time_reached'] == 1500" "s['parameters']['allow_drift']"
          "not s['results']['energy_ledger']['kept']" "s['results']['energy_ledger']['max_drift'] > 0.05"
          "len(s['notes']) == 1" "'energy drift' in s['notes'][0] and '--allow-drift' in s['notes'][0]")
 springs_app_test(NAME ex3.drift_tolerance_scenario APP ex3_micro ARGS --scenario ${CMAKE_CURRENT_SOURCE_DIR}/contact_mirror.toml
@@ -198,7 +198,7 @@ springs_app_test(NAME ex4.part_b_unstable_refused APP ex4_macro ARGS --part b --
 springs_app_test(NAME ex4.part_b_backward_euler_large_dt APP ex4_macro ARGS --part b --integrator backward-euler --dt 0.05 --substeps 1 --allow-drift
   CHECKS "s['results']['b']['stability']['integrator'] == 'backward-euler'" "s['results']['b']['stability']['substeps'] == 1"
          "s['results']['b']['stability']['dt_limit'] is None" "s['results']['b']['end'] == 'left_surface'"
-         "s['status'] == 'completed'" "not s['results']['b']['energy_ledger']['kept']"
+         "s['status'] == 'energy drift allowed'" "not s['results']['b']['energy_ledger']['kept']"
          "'the integrator backward-euler does not keep energy' in s['notes'][0]")
 springs_app_test(NAME ex4.part_b_backward_euler_drift APP ex4_macro ARGS --part b --integrator backward-euler --dt 0.05 --substeps 1
   EXPECT_CODE 3 STDERR_REGEX "energy drift \\(b\\): .* it crossed the tolerance at t = 0.05; likely cause: the integrator backward-euler"
