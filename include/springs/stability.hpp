@@ -6,6 +6,7 @@
 #include <springs/forces/force_set.hpp>
 #include <springs/forces/spring_jacobian.hpp>
 #include <springs/integrators/integrator.hpp>
+#include <springs/interrupt.hpp>
 #include <springs/model.hpp>
 #include <springs/particle_system.hpp>
 #include <springs/spring_list.hpp>
@@ -65,6 +66,7 @@ StabilityEstimate estimate_stability(const ParticleSystem<Dim>& s, const SpringL
   u = inv_sqrt_m.asDiagonal() * u;
   double lambda = 0.0;
   for (int it = 0; it < max_iterations; ++it) {
+    throw_if_interrupted();  // an iteration of a 10^6-particle net takes ~0.05 s; 500 of them, half a minute
     const double norm = u.norm();
     if (!(norm > 0.0)) return est;
     u /= norm;

@@ -3,6 +3,7 @@
 /// The resting marble in the net, solved without dynamics: Newton's method on the spring +
 /// gravity energy with the marble's contact as a stiff penalty (bonus exercise 2).
 
+#include <springs/interrupt.hpp>
 #include <springs/particle_system.hpp>
 #include <springs/spring_list.hpp>
 
@@ -37,6 +38,7 @@ struct StaticEquilibrium {
   double gradient_norm = 0.0;   ///< |grad E| at the end [force]
   int iterations = 0;           ///< Newton iterations in all
   bool converged = false;       ///< |grad E| < gradient_tolerance x (total weight) at k_c = penalty_end
+  bool interrupted = false;     ///< a stop request (interrupt_requested()) ended the solve, unconverged
 };
 
 /// Minimises, over the free particles' positions (the marble included),
@@ -198,6 +200,12 @@ inline StaticEquilibrium solve_static_equilibrium(const ParticleSystem<3>& s, co
       out.gradient_norm = grad.norm();
       if (out.gradient_norm < st.gradient_tolerance * free_weight) {
         stage_converged = true;
+        break;
+      }
+      // A stop request (a signal) ends the solve unconverged; an iteration of a large net takes
+      // about a second (its factorisation cannot be cut short).
+      if (interrupt_requested()) {
+        out.interrupted = stuck = true;
         break;
       }
       const double slope = newton_step();

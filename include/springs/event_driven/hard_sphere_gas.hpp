@@ -35,6 +35,7 @@
 #include <springs/event_driven/collision_time.hpp>
 #include <springs/event_driven/event_queue.hpp>
 #include <springs/event_driven/permutation.hpp>
+#include <springs/interrupt.hpp>
 #include <springs/particle_system.hpp>
 
 #include <algorithm>
@@ -154,7 +155,11 @@ class HardSphereGas {
     const std::int64_t per_particle = dilute ? dilute_cells_per_particle : cells_per_particle;
     cells_ = CellList<Dim>(lower, upper, sigma_ * (1.0 + 1e-9), std::max<std::int64_t>(per_particle * n, 1), n);
     for (std::int32_t i = 0; i < n; ++i) cells_.insert(i, cells_.cell_of(particles_[static_cast<std::size_t>(i)].x));
+    // The set-up of 10^7 spheres takes tens of seconds: a signal ends it (Interrupted) within a
+    // fraction of one, checked every set_up_check items.
+    constexpr std::int32_t set_up_check = 1 << 14;
     for (std::int32_t i = 0; i < n; ++i) {
+      if (i % set_up_check == 0) throw_if_interrupted();
       const std::size_t count = cells_.gather_neighbours(i, candidates_.data());
       for (std::size_t k = 0; k < count; ++k) {
         const std::int32_t j = candidates_[k];
@@ -167,6 +172,7 @@ class HardSphereGas {
     queue_.reset(n);
     sort_by_cell();  // before any plan exists: only the storage order changes
     for (std::int32_t k = 0; k < n; ++k) {
+      if (k % set_up_check == 0) throw_if_interrupted();
       find_pair(k);
       queue_.set_key(k, schedule(k));
     }
@@ -300,6 +306,21 @@ class HardSphereGas {
     }
     time_ = std::max(time_, t);
     return count;
+  }
+
+  /// Processes at most max_events of the events up to time t [s]. Returns true, with time() = t,
+  /// when none is left before t; false when it stopped short (call again to go on). A caller
+  /// that must react within a bounded wall time (a stop request) advances in such chunks.
+  bool advance_toward(double t, std::int64_t max_events) {
+    for (std::int64_t count = 0; count < max_events; ++count) {
+      if (size() == 0 || queue_.top_key() > t || process_next().kind == EventKind::none) {
+        time_ = std::max(time_, t);
+        return true;
+      }
+    }
+    if (size() > 0 && queue_.top_key() <= t) return false;
+    time_ = std::max(time_, t);
+    return true;
   }
 
   /// Heap memory held by the driver, state and scratch included [bytes].

@@ -36,17 +36,29 @@ struct GasFrames {
   std::function<void(const event_driven::HardSphereGas<Dim>&)> draw;
 };
 
-/// Advances `gas` to time t, drawing the frames due on the way (`next_frame` is the next frame time).
+/// Events between two checks for a stop request: about 0.05-0.2 s of work at any N (the cost of
+/// an event grows only slowly with N), so a signal ends a run of any size within a second.
+inline constexpr std::int64_t gas_stop_check_events = std::int64_t{1} << 17;
+
+/// Advances `gas` to time t, drawing the frames due on the way (`next_frame` is the next frame
+/// time). Returns false, short of t, when a stop was requested (interrupt_requested()) on the way.
 template <int Dim>
-void advance_with_frames(event_driven::HardSphereGas<Dim>& gas, double t, const GasFrames<Dim>& frames, double& next_frame) {
+[[nodiscard]] bool advance_with_frames(event_driven::HardSphereGas<Dim>& gas, double t, const GasFrames<Dim>& frames,
+                                       double& next_frame) {
+  const auto advance = [&gas](double to) {
+    while (!gas.advance_toward(to, gas_stop_check_events)) {
+      if (interrupt_requested()) return false;
+    }
+    return true;
+  };
   if (frames.interval > 0.0 && frames.draw) {
     while (next_frame <= t) {
-      gas.advance_to(next_frame);
+      if (!advance(next_frame)) return false;
       frames.draw(gas);
       next_frame += frames.interval;
     }
   }
-  gas.advance_to(t);
+  return advance(t);
 }
 
 /// Stops with a SimulationError when the kinetic energy is not what the walls' work made it: the
@@ -130,12 +142,11 @@ GasLawResult run_gas_law(const scenes::GasDefinition& g, const GasLawSettings& s
   double impulse_before = 0.0, virial_before = 0.0, next_frame = 0.0;
   std::int64_t pairs_before = 0, walls_before = 0;
   for (long b = 0; b < s.max_blocks; ++b) {
-    if (interrupt_requested()) {
-      r.status = RunStatus::interrupted;
+    const double t_end = static_cast<double>(b + 1) * r.block_duration;
+    if (interrupt_requested() || !advance_with_frames(gas, t_end, frames, next_frame)) {
+      r.status = RunStatus::interrupted;  // a block cut short is not one: it is left out
       break;
     }
-    const double t_end = static_cast<double>(b + 1) * r.block_duration;
-    advance_with_frames(gas, t_end, frames, next_frame);
     check_energy(gas, r.kinetic_energy_initial);
     const auto& tally = gas.tally();
     double impulse = 0.0;
@@ -269,13 +280,12 @@ CompressionResult run_compression(const scenes::GasDefinition& g, const Compress
   };
   CompressionSample last = sample(0.0);
   for (long k = 1; k <= s.samples; ++k) {
-    if (interrupt_requested()) {
+    // The last sample lands exactly on the end time, the others evenly before it.
+    const double t = k == s.samples ? r.duration : r.duration * static_cast<double>(k) / static_cast<double>(s.samples);
+    if (interrupt_requested() || !advance_with_frames(gas, t, frames, next_frame)) {
       r.status = RunStatus::interrupted;
       break;
     }
-    // The last sample lands exactly on the end time, the others evenly before it.
-    const double t = k == s.samples ? r.duration : r.duration * static_cast<double>(k) / static_cast<double>(s.samples);
-    advance_with_frames(gas, t, frames, next_frame);
     check_energy(gas, e0);
     last = sample(t);
   }

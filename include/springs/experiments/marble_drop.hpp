@@ -543,14 +543,18 @@ struct MarbleDropStudy {
 };
 
 /// Runs the drop (run_marble_drop) and, when `static_solve` is set and the run was not
-/// interrupted, compares its end with the static equilibrium.
+/// interrupted, compares its end with the static equilibrium; a signal during that solve ends
+/// it unconverged (no rest answer) and the study's status is then "interrupted".
 template <class I, class OnSample>
 MarbleDropStudy run_marble_study(scenes::MarbleNetScene& scene, const scenes::NetDefinition& d, I& integrator,
                                  const MarbleDropSettings& settings, bool static_solve, OnSample&& on_sample) {
   MarbleDropStudy s;
   s.drop = run_marble_drop(scene, integrator, settings, std::forward<OnSample>(on_sample));
   s.weight_free = d.g * (d.marble_mass + d.particle_mass * static_cast<double>((d.n - 2) * (d.n - 2)));
-  if (static_solve && s.drop.run.status != RunStatus::interrupted) s.rest = compare_with_rest(s.drop, d);
+  if (static_solve && s.drop.run.status != RunStatus::interrupted) {
+    s.rest = compare_with_rest(s.drop, d);
+    if (interrupt_requested()) s.drop.run.status = RunStatus::interrupted;  // the solve was cut short
+  }
   return s;
 }
 
