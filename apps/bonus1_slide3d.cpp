@@ -37,7 +37,9 @@ int run_on(const app::Parameters& p, scenes::SlidingObjectDefinition& d, experim
            app::SlideOptionText& text, const Bonus1Options& o, const std::string& floor_name) {
   std::vector<double> speeds;
   if (o.sweep) speeds = app::parse_number_list(o.sweep_speeds, "sweep-v0", {0.0, 1000.0, true, false}, 1);
-  const TimeStepPlan plan = app::plan_slide<3, Floor>(d, s, text);
+  const long at_once =
+      o.sweep ? std::min<long>(app::sweep_threads(o.threads), static_cast<long>(speeds.size()) * o.surfaces) : 1;
+  const TimeStepPlan plan = app::plan_slide<3, Floor>(d, s, text, at_once, &o.frames);
 
   app::Run run("bonus1_slide3d", p, o.out_dir);
   if (o.sweep) return app::slide_sweep<3, Floor>(run, d, s, plan, speeds, o.surfaces, o.threads);

@@ -3,6 +3,7 @@
 /// time to settle, and the final sag against the static equilibrium.
 
 #include "common/app.hpp"
+#include "common/memory.hpp"
 #include "common/energy_drift.hpp"
 #include "common/frames.hpp"
 #include "common/tolerance.hpp"
@@ -34,6 +35,7 @@ struct Options {
   bool static_solve = true;
   std::string contact = contact_rule_name(default_contact_rule);
   app::DriftOptions drift;
+  double max_memory = 0.0;  ///< --max-memory [GiB]
   std::string out = "out/bonus2_marble";
 };
 
@@ -105,6 +107,7 @@ int main(int argc, char** argv) {
     p.add("t-end", o.t_end, "simulated time", "time", app::Range::positive(1e5));
     p.add("sample-interval", o.sample_interval, "time between CSV rows", "time", app::Range::positive(1e3));
     p.add_flag("static", o.static_solve, "solve the static equilibrium and compare the final sag with it");
+    app::add_memory_option(p, o.max_memory);
     p.add_text("out", o.out, "output folder");
     app::FrameOptions frame_options;
     frame_options.speed = 0.5;
@@ -117,6 +120,13 @@ int main(int argc, char** argv) {
     } catch (const std::invalid_argument& e) {
       throw app::UsageError(e.what());
     }
+    app::MemoryEstimate memory;  // the net, and the static solve's factor when it runs
+    memory.options = o.static_solve ? "--n/--static" : "--n";
+    memory.add(static_cast<double>(d.n) * static_cast<double>(d.n),
+               o.static_solve ? app::memory_cost::net_particle_static : app::memory_cost::net_particle, "net particles");
+    memory.bytes += app::memory_cost::frames(frame_options.enabled, frame_options.width, frame_options.height,
+                                             frame_options.supersample);
+    app::check_memory(memory, o.max_memory);
 
     // Time step: the stability limit of the springs, then the no-tunnelling limit of the contact.
     const IntegratorKind kind = parse_integrator(o.integrator);

@@ -4,6 +4,7 @@
 /// SI units throughout (m, s, kg, J, K, Pa), as the exercise asks.
 
 #include "common/app.hpp"
+#include "common/memory.hpp"
 #include "common/frames.hpp"
 #include "common/gas_frames.hpp"
 
@@ -33,6 +34,7 @@ struct GasAppDefinition {
   CompressionSettings compression;
   std::string sweep_speeds;              ///< comma-separated wall speeds for a sweep of part b [m/s]
   double radius_scale = 4.0;             ///< spheres drawn this many times their radius in frames
+  double max_memory = 0.0;  ///< --max-memory [GiB]
   std::string out = "out/bonus3_gas";
   app::FrameOptions frames;
 };
@@ -88,6 +90,7 @@ int main(int argc, char** argv) {
                         "(b) also run these wall speeds [m/s], comma-separated, for T_final/T_0 against u",
                         [](const std::string& text) { app::number_list(text, app::Range::positive(3000.0)); });
     p.add("radius-scale", d.radius_scale, "frames: draw the spheres this many times their radius", "1", app::Range::closed(1, 100));
+    app::add_memory_option(p, d.max_memory);
     p.add_text("out", d.out, "output folder");
     d.frames.speed = 1e-9;  // 1 ns of gas per second of video
     d.frames.size = "960x720";
@@ -113,6 +116,11 @@ int main(int argc, char** argv) {
     } catch (const std::invalid_argument& e) {
       throw app::UsageError(std::string("options --particles/--radius/--pressure/--temperature: ") + e.what());
     }
+    app::MemoryEstimate memory;  // one gas at a time: part (b) and its sweep build theirs after (a)'s is gone
+    memory.options = "--particles";
+    memory.add(static_cast<double>(g.particles), app::memory_cost::gas_particle, "molecules");
+    memory.bytes += app::memory_cost::frames(d.frames.enabled, d.frames.width, d.frames.height, d.frames.supersample);
+    app::check_memory(memory, d.max_memory);
     std::cout << "N = " << g.particles << " molecules at T = " << g.temperature << " K, P = " << g.pressure
               << " Pa: the centres reach V = NkT/P = " << centre_volume<3>(g) << " m^3, a cube of side L_c = " << lc
               << " m; the walls are L = L_c + 2r = " << box_side << " m apart (L^3 = " << std::pow(box_side, 3)

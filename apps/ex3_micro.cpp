@@ -7,6 +7,7 @@
 
 #include <springs/scenes/sliding_object.hpp>
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -45,7 +46,9 @@ int main(int argc, char** argv) {
     std::vector<double> speeds;
     if (sweep) speeds = app::parse_number_list(sweep_speeds, "sweep-v0", {0.0, 1000.0, true, false}, 2);
     // --dt auto, substeps, refusal of an unstable dt; the object and its floor are checked: before any output.
-    const TimeStepPlan plan = app::plan_slide<2, CircleSurface>(d, s, text);
+    const long at_once =
+        sweep ? std::min<long>(app::sweep_threads(threads), static_cast<long>(speeds.size()) * surfaces) : 1;
+    const TimeStepPlan plan = app::plan_slide<2, CircleSurface>(d, s, text, at_once, &frames);
 
     app::Run run("ex3_micro", p, out_dir);
     if (sweep) return app::slide_sweep<2, CircleSurface>(run, d, s, plan, speeds, surfaces, threads);

@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
         }
       }
       app::apply_slide_options(text, d, s);
-      plans.push_back(app::plan_slide<2, CircleSurface>(d, s, text));
+      plans.push_back(app::plan_slide<2, CircleSurface>(d, s, text, 1, &frames));
       if (parts.size() == 1) {  // summary.json: the dt and start x used
         base_text.dt = text.dt;
         base_text.start_x = text.start_x;

@@ -37,9 +37,10 @@ RUNS = [
     ("bonus3", "bonus3_gas", ["--sweep-speeds", "20,40"]),
 ]
 
-# Keys whose values are wall-clock times (or derived from them): never compared.
+# Keys whose values measure the machine (wall-clock times and what derives from them, the peak
+# memory): never compared.
 TIMING_KEYS = {"wall_seconds", "draw_ms_per_frame", "encode_ms_per_frame", "pipe_ms_per_frame", "worker_ms_per_frame",
-               "wait_ms_total", "finish_ms", "share_of_run_on_simulation_thread"}
+               "wait_ms_total", "finish_ms", "share_of_run_on_simulation_thread", "peak_bytes"}
 
 
 def flatten(value, path="", out=None):

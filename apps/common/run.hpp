@@ -16,6 +16,7 @@
 
 #include "app.hpp"
 #include "json.hpp"
+#include "memory.hpp"
 #include "parameters.hpp"
 #include "results.hpp"
 
@@ -273,6 +274,7 @@ class Run {
     if (!results_.is_null()) s["results"] = results_;
     if (!frames_.empty()) s["frames"] = frames_;
     s["files"] = files_json();
+    s["memory"] = memory_json();
     save_summary(folder_, s);
   }
 

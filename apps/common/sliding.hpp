@@ -7,10 +7,12 @@
 #include "app.hpp"
 #include "energy_drift.hpp"
 #include "frames.hpp"
+#include "memory.hpp"
 #include "parameters.hpp"
 #include "run.hpp"
 #include "tolerance.hpp"
 
+#include <springs/colliders/sphere_floor.hpp>
 #include <springs/experiments/slide.hpp>
 #include <springs/experiments/slide_sweep.hpp>
 #include <springs/io/csv_writer.hpp>
@@ -22,6 +24,7 @@
 #include <limits>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -36,6 +39,7 @@ struct SlideOptionText {
   std::string contact = contact_rule_name(default_contact_rule);  ///< --contact
   TimeStep start_x{0.0, true};          ///< --start-x, a number or auto (as far back as the floor allows)
   DriftOptions drift;                   ///< --drift-tolerance, --allow-drift
+  double max_memory = 0.0;              ///< --max-memory [GiB]; 0 = the memory available
 };
 
 /// Registers every parameter of the object, the floor and the run (--v0, --seed, --rows, --cols,
@@ -102,6 +106,36 @@ inline void add_slide_options(Parameters& p, scenes::SlidingObjectDefinition& d,
         "length/time", Range::non_negative());
   p.add("fit-skip", s.fit_skip, "time after the first contact left out of the friction fit", "time",
         Range::non_negative());
+  add_memory_option(p, text.max_memory);
+}
+
+/// The worker threads of a sweep: --threads, or one per core for 0.
+inline unsigned sweep_threads(long threads_option) {
+  return threads_option > 0 ? static_cast<unsigned>(threads_option) : std::max(1U, std::thread::hardware_concurrency());
+}
+
+/// The memory of `at_once` slides side by side (a sweep's workers; 1 for a single run) and of
+/// the frames, from the sizes alone (memory.hpp).
+template <int Dim, class Floor>
+MemoryEstimate slide_memory(const scenes::SlidingObjectDefinition& d, long at_once, const FrameOptions* frames) {
+  MemoryEstimate e;
+  const double runs = static_cast<double>(std::max(1L, at_once));
+  const double particles = static_cast<double>(d.rows) * d.cols * (Dim == 3 ? d.layers : 1);
+  e.add(runs * particles, Dim == 3 ? memory_cost::object_particle_3d : memory_cost::object_particle_2d, "particles");
+  e.options = Dim == 3 ? "--rows/--cols/--layers" : "--rows/--cols";
+  if (Dim == 3 && std::is_same_v<Floor, SphereFloor>) {
+    e.add(runs * static_cast<double>(d.surface.count) * d.floor_depth, memory_cost::floor_sphere, "floor spheres");
+    e.options += "/--circles/--floor-depth";
+  } else {
+    e.add(runs * static_cast<double>(d.surface.count), memory_cost::circle, "circles");
+    e.options += "/--circles";
+  }
+  if (at_once > 1) e.options += "/--threads";
+  if (frames && frames->enabled) {
+    e.bytes += memory_cost::frames(true, frames->width, frames->height, frames->supersample);
+    e.options += "/--size/--supersample";
+  }
+  return e;
 }
 
 /// Moves the text options into the settings and the definition (after parsing).
@@ -120,8 +154,12 @@ inline void apply_slide_options(const SlideOptionText& text, scenes::SlidingObje
 /// Plans the time step (--dt auto, substeps, refusal) and writes the dt used and the start x
 /// back into `text` (for summary.json); call before any output. Refuses a start that is not finite, a stability
 /// estimate that under- or overflows, and (plan_time_step) too few or too many steps.
+/// The memory of `at_once` runs side by side (slide_memory) is checked first (--max-memory),
+/// before the object is built.
 template <int Dim, class Floor>
-TimeStepPlan plan_slide(const scenes::SlidingObjectDefinition& d, experiments::SlideSettings& s, SlideOptionText& text) {
+TimeStepPlan plan_slide(const scenes::SlidingObjectDefinition& d, experiments::SlideSettings& s, SlideOptionText& text,
+                        long at_once = 1, const FrameOptions* frames = nullptr) {
+  check_memory(slide_memory<Dim, Floor>(d, at_once, frames), text.max_memory);
   const auto model = scenes::make_sliding_object<Dim, Floor>(d);
   check_finite_start(model, "the sliding object");
   const TimeStepPlan plan = experiments::plan_slide_time_step(model, s);  // the object built once
@@ -191,8 +229,7 @@ experiments::SlideOutcome<Dim> slide_into(Run& run, const std::string& csv_name,
 template <int Dim, class Floor>
 int slide_sweep(Run& run, const scenes::SlidingObjectDefinition& d, const experiments::SlideSettings& s,
                 const TimeStepPlan& plan, const std::vector<double>& speeds, long surfaces, long threads_option) {
-  const unsigned threads =
-      threads_option > 0 ? static_cast<unsigned>(threads_option) : std::max(1U, std::thread::hardware_concurrency());
+  const unsigned threads = sweep_threads(threads_option);
   std::cout << time_step_report(plan) << "\n";
   experiments::SlideSettings each = s;
   each.stop_on_drift = false;  // every run of the sweep goes to its end, as a single run with --allow-drift
