@@ -112,7 +112,7 @@ Json to_json(const R& r) {
 
 /// The schema of a described result: for every field its name, unit, description and kind
 /// ("number", "integer", "flag", "text", "list of numbers", "group", "list", "optional");
-/// answers are marked. Built from a prototype (a default value): the table, not the data.
+/// answers are marked, and so are the fields whose null means "it did not happen" (may_be_null). Built from a prototype (a default value): the table, not the data.
 class SchemaVisitor {
  public:
   Json fields = Json::array();
@@ -120,6 +120,7 @@ class SchemaVisitor {
   template <class T>
   void field(const char* name, const T&, const char* unit, const char* description) {
     fields.push_back(entry(name, detail::kind_name<T>(), unit, description));
+    if constexpr (detail::is_optional<T>::value) fields.back()["may_be_null"] = true;  // null: it did not happen
   }
   template <class T>
   void answer(const char* name, const T& value, const char* unit, const char* description) {

@@ -405,9 +405,33 @@ springs_app_test(NAME runaway.ex2_euler_unstable APP ex2_spring ARGS --part a --
   EXPECT_CODE 3
   STDERR_REGEX "runaway energy at step [1-9][0-9]* \\(t = [0-9.e+]+\\): total energy [^;]*; likely cause: the integrator is unstable at every dt for this scene \\(estimated stability limit 0\\): choose another --integrator\n"
   CHECKS "s['status'] == 'failed'")
-# Signals: SIGTERM and SIGHUP end a run like Ctrl-C, with exit 128 + signal and a summary saying so.
+# Signals: SIGTERM and SIGHUP end a run like Ctrl-C, with exit 128 + signal and a summary saying
+# so; a second signal, a process-group signal (timeout) and a large gas too.
 add_test(NAME app.signals COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_signals.sh $<TARGET_FILE:ex1_random>
-         ${CMAKE_CURRENT_BINARY_DIR}/signals ${Python3_EXECUTABLE})
+         $<TARGET_FILE:bonus3_gas> ${CMAKE_CURRENT_BINARY_DIR}/signals ${Python3_EXECUTABLE})
+set_tests_properties(app.signals PROPERTIES TIMEOUT 300)
+
+# Memory: every size-setting option is checked against the memory available before anything is
+# allocated (memory.hpp), and the estimates match the measured peaks. Not in a sanitizer build,
+# whose shadow memory and red zones change every figure.
+if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  add_test(NAME app.memory_estimates COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/memory_estimates.py
+           $<TARGET_FILE_DIR:ex3_micro> ${CMAKE_CURRENT_BINARY_DIR}/memory)
+  set_tests_properties(app.memory_estimates PROPERTIES TIMEOUT 300)
+endif()
+
+# The valid-input fuzzer: random option sets inside every app's documented ranges, each run
+# briefly; no crash, sanitizer report, unsupported "completed" or missing summary. 2000 cases
+# (about 3 minutes of two cores); 250 under the sanitizers, whose runs are about 5x slower.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  set(SPRINGS_VALID_INPUT_CASES 250 CACHE STRING "cases of the valid-input fuzzer (app.valid_inputs)")
+else()
+  set(SPRINGS_VALID_INPUT_CASES 2000 CACHE STRING "cases of the valid-input fuzzer (app.valid_inputs)")
+endif()
+add_test(NAME app.valid_inputs COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/valid_inputs.py
+         $<TARGET_FILE_DIR:ex3_micro> ${CMAKE_CURRENT_BINARY_DIR}/valid_inputs --cases ${SPRINGS_VALID_INPUT_CASES}
+         --jobs 2 --timeout 300)
+set_tests_properties(app.valid_inputs PROPERTIES TIMEOUT 2400 PROCESSORS 2 LABELS fuzz)
 
 # ---- integrators: the adaptive pairs in the apps ----
 # tsit5 on ex3: the slide is resolved (contacts on the output grid of dt = 0.002), the friction
