@@ -162,6 +162,7 @@ TimeStepPlan plan_slide(const scenes::SlidingObjectDefinition& d, experiments::S
   check_memory(slide_memory<Dim, Floor>(d, at_once, frames), text.max_memory);
   const auto model = scenes::make_sliding_object<Dim, Floor>(d);
   check_finite_start(model, "the sliding object");
+  throw_if_interrupted();
   const TimeStepPlan plan = experiments::plan_slide_time_step(model, s);  // the object built once
   if (!model.forces.template get<SpringForce>().springs.empty() && !(plan.estimate.omega_max > 0.0)) {
     throw UsageError("the sliding object: the stability estimate underflows: the parameters (--ks, --kd, --mass) are "

@@ -10,6 +10,7 @@
 #include <springs/forces/force_set.hpp>
 #include <springs/forces/gravity.hpp>
 #include <springs/forces/spring_force.hpp>
+#include <springs/interrupt.hpp>
 #include <springs/model.hpp>
 #include <springs/scenes/lattice.hpp>
 #include <springs/stability.hpp>
@@ -186,7 +187,10 @@ SlidingModel<Dim, Floor> make_sliding_object(const SlidingObjectDefinition& d) {
   ld.spacing = d.spacing;
   ld.ks = d.ks;
   ld.kd = d.kd;
+  // A signal ends the set-up of a large object (10^6 particles: seconds per stage) between stages.
+  throw_if_interrupted();
   const Lattice<Dim> lattice = make_lattice(ld);
+  throw_if_interrupted();
   const Index n = lattice.positions.rows();
   m.system.resize(n, d.mass);
   for (Index i = 0; i < n; ++i) {
@@ -214,6 +218,7 @@ SlidingModel<Dim, Floor> make_sliding_object(const SlidingObjectDefinition& d) {
   }
   m.forces.template get<SpringForce>().springs = SpringList::build(n, lattice.springs);
   m.forces.template get<Gravity>().g = d.g;
+  throw_if_interrupted();
   return m;
 }
 
