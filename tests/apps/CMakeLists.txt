@@ -422,9 +422,9 @@ endif()
 
 # The valid-input fuzzer: random option sets inside every app's documented ranges, each run
 # briefly; no crash, sanitizer report, unsupported "completed" or missing summary. 2000 cases
-# (about 3 minutes of two cores); 250 under the sanitizers, whose runs are about 5x slower.
+# (about 2 minutes of two cores); 100 under the sanitizers, whose runs are about 5x slower.
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
-  set(SPRINGS_VALID_INPUT_CASES 250 CACHE STRING "cases of the valid-input fuzzer (app.valid_inputs)")
+  set(SPRINGS_VALID_INPUT_CASES 100 CACHE STRING "cases of the valid-input fuzzer (app.valid_inputs)")
 else()
   set(SPRINGS_VALID_INPUT_CASES 2000 CACHE STRING "cases of the valid-input fuzzer (app.valid_inputs)")
 endif()

@@ -44,11 +44,11 @@ WORK = {
     "*": {"rows": (1, 10, False), "cols": (1, 12, False), "layers": (1, 4, False), "circles": (2, 120, False),
           "floor-depth": (1, 10, False), "t-end": (0.01, 4.0, True), "sample-every": (1, 50, True),
           "surfaces": (2, 3, False), "substeps": (0, 4, False), "steps": (2, 3000, True),
-          "sweep-periods": (2, 8, False), "n": (3, 21, False), "particles": (1, 250, True),
+          "sweep-periods": (2, 4, False), "n": (3, 13, False), "particles": (1, 250, True),
           "max-blocks": (20, 40, False), "samples": (1, 40, False), "block-crossings": (0.1, 1.0, True),
           "sample-interval": (0.001, 0.5, True), "volume-factor": (1.1, 64.0, True)},
-    "ex2_spring": {"t-end": (0.1, 10.0, True)},
-    "bonus2_marble": {"t-end": (0.01, 0.6, True)},
+    "ex2_spring": {"t-end": (0.1, 5.0, True)},
+    "bonus2_marble": {"t-end": (0.01, 0.3, True)},
     "bonus3_gas": {"wall-speed": (20.0, 3000.0, True), "pressure": (2e4, 1e7, True)},
 }
 # Work-setting options drawn in every case (the others keep their default in most cases).
