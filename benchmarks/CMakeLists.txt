@@ -24,9 +24,9 @@ option(SPRINGS_NATIVE "Compile the benchmarks with -march=native" OFF)
 if(SPRINGS_NATIVE AND SPRINGS_BUILD_TESTS)
   find_package(Catch2 REQUIRED)
   include(Catch)
-  add_executable(springs_native_kernel_tests ${PROJECT_SOURCE_DIR}/tests/main.cpp
-                 ${PROJECT_SOURCE_DIR}/tests/forces/test_spring_kernel.cpp ${PROJECT_SOURCE_DIR}/tests/integrators/test_fused_step.cpp)
-  target_link_libraries(springs_native_kernel_tests PRIVATE springs::springs Catch2::Catch2)
+  add_executable(springs_native_kernel_tests ${PROJECT_SOURCE_DIR}/tests/forces/test_spring_kernel.cpp
+                 ${PROJECT_SOURCE_DIR}/tests/integrators/test_fused_step.cpp)
+  target_link_libraries(springs_native_kernel_tests PRIVATE springs::springs springs_test_main)  # tests/CMakeLists.txt
   target_compile_options(springs_native_kernel_tests PRIVATE -march=native -ffp-contract=off -Wall -Wextra)
   catch_discover_tests(springs_native_kernel_tests TEST_PREFIX "native.")
 endif()

@@ -1,6 +1,7 @@
 # Fuzz targets for the scenario loader and the option parser (apps/common/parameters.hpp).
-#  - Always: <target>_replay, the target linked with replay_main.cpp, runs the committed corpus
-#    (fuzz/corpus/<name>/) as a ctest regression test in every build (normal, sanitizers).
+#  - With the tests (and SPRINGS_FUZZ_REPLAYS, on): <target>_replay, the target linked with
+#    replay_main.cpp, runs the committed corpus (fuzz/corpus/<name>/) as a ctest regression test.
+#    .ci/run turns it off in the sanitizer build, whose corpus the libFuzzer run replays anyway.
 #  - With SPRINGS_BUILD_FUZZERS=ON and clang: <target>, a libFuzzer binary
 #    (-fsanitize=fuzzer,address,undefined) that .ci/run runs for a bounded time.
 file(GLOB springs_fuzz_corpus_scenario CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/scenario/*)
@@ -8,7 +9,7 @@ file(GLOB springs_fuzz_corpus_options CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_D
 
 foreach(target fuzz_scenario fuzz_options)
   string(REPLACE "fuzz_" "" corpus ${target})
-  if(SPRINGS_BUILD_TESTS)
+  if(SPRINGS_BUILD_TESTS AND SPRINGS_FUZZ_REPLAYS)
     add_executable(${target}_replay ${target}.cpp replay_main.cpp)
     target_link_libraries(${target}_replay PRIVATE springs_app_support)
     target_compile_options(${target}_replay PRIVATE -Wall -Wextra)

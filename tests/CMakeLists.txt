@@ -22,9 +22,13 @@ if(springs_stray_tests)
   message(FATAL_ERROR "tests/: ${springs_stray_tests} is outside the test folders "
                       "(${springs_test_folders}); move it into the folder of what it tests")
 endif()
-add_executable(springs_tests main.cpp ${springs_test_sources})
+# The Catch2 runner (main.cpp, Catch2's whole implementation), compiled once for every test
+# executable of the suite.
+add_library(springs_test_main OBJECT main.cpp)
+target_link_libraries(springs_test_main PUBLIC Catch2::Catch2)
+add_executable(springs_tests ${springs_test_sources})
 target_include_directories(springs_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # "support/..."
-target_link_libraries(springs_tests PRIVATE springs::springs Catch2::Catch2)
+target_link_libraries(springs_tests PRIVATE springs::springs springs_test_main)
 target_compile_options(springs_tests PRIVATE -Wall -Wextra)
 target_compile_definitions(springs_tests PRIVATE SPRINGS_PROJECT_VERSION="${PROJECT_VERSION}")
 catch_discover_tests(springs_tests)
@@ -68,6 +72,9 @@ add_test(NAME package.find_package_consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
     -DGENERATOR=${CMAKE_GENERATOR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+# Label package: it builds a separate project with the compiler's own flags (ctest -LE package
+# leaves it out where this build's flags are the point, as under the sanitizers).
+set_tests_properties(package.find_package_consumer PROPERTIES LABELS package)
 
 # The examples of the docs, built against this build as installed (cmake --install).
 if(SPRINGS_INSTALL)

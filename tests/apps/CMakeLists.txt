@@ -3,8 +3,8 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 # Unit tests of the apps' shared support (apps/common): one Catch2 executable, each TEST_CASE a
 # ctest test.
 file(GLOB springs_app_unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-add_executable(springs_app_unit_tests ${PROJECT_SOURCE_DIR}/tests/main.cpp ${springs_app_unit_sources})
-target_link_libraries(springs_app_unit_tests PRIVATE springs_app_support Catch2::Catch2)
+add_executable(springs_app_unit_tests ${springs_app_unit_sources})
+target_link_libraries(springs_app_unit_tests PRIVATE springs_app_support springs_test_main)
 target_compile_options(springs_app_unit_tests PRIVATE -Wall -Wextra)
 catch_discover_tests(springs_app_unit_tests TEST_PREFIX "apps.")
 
