@@ -1,11 +1,13 @@
 #pragma once
 /// \file statistics.hpp
-/// Statistics of samples: the mean with its standard error, block means, and the straight-line
-/// least-squares fit with its uncertainties and 95 % confidence interval.
+/// Statistics of samples: the mean with its standard error, block means, the straight-line
+/// least-squares fit with its uncertainties and 95 % confidence interval, an estimate with its
+/// interval, and two correlated estimates compared.
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -126,6 +128,42 @@ struct SlopeInterval {
 inline SlopeInterval slope_interval_95(const LinearFit& f) {
   const double half = student_t_975(f.points - 2) * f.slope_error;
   return {f.slope, f.slope - half, f.slope + half};
+}
+
+/// An estimate with its standard error and the degrees of freedom of that error; the 95 %
+/// interval is value +- t_{0.975, dof} error. dof = 0: no error estimate (the interval is empty).
+struct Estimate {
+  double value = 0.0;
+  double error = 0.0;
+  long dof = 0;
+  double half_width_95() const { return student_t_975(dof) * error; }
+  double low_95() const { return value - half_width_95(); }
+  double high_95() const { return value + half_width_95(); }
+  /// The 95 % interval's half-width relative to |value| [1]; infinite without an error estimate.
+  double relative_half_width_95() const {
+    return dof > 0 && value != 0.0 ? half_width_95() / std::abs(value) : std::numeric_limits<double>::infinity();
+  }
+};
+
+/// Two estimates a and b from the same data, with variances va, vb and covariance c, compared:
+/// their difference and its error sqrt(va + vb - 2c) (the covariance counts: estimates from the
+/// same samples are correlated, and ignoring it would misjudge the difference either way).
+struct Comparison {
+  double difference = 0.0;        ///< a - b
+  double difference_error = 0.0;  ///< sqrt(va + vb - 2c)
+  /// (a - b)/its error; 0 when both are exact and equal, infinite when exact and different.
+  double z() const {
+    return difference_error > 0.0 ? difference / difference_error : (difference == 0.0 ? 0.0 : std::numeric_limits<double>::infinity());
+  }
+  /// The two agree at the 95 % level: |a - b| within t_{0.975, dof} of its error.
+  bool agree(long dof) const { return std::abs(difference) <= student_t_975(dof) * difference_error; }
+};
+
+inline Comparison compare_estimates(double a, double b, double va, double vb, double c) {
+  Comparison r;
+  r.difference = a - b;
+  r.difference_error = std::sqrt(std::max(0.0, va + vb - 2.0 * c));
+  return r;
 }
 
 }  // namespace springs::analysis
