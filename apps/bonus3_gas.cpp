@@ -13,6 +13,7 @@
 #include <springs/experiments/gas.hpp>
 #include <springs/io/describe.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -115,6 +116,25 @@ int main(int argc, char** argv) {
       validate<3>(g, lc);
     } catch (const std::invalid_argument& e) {
       throw app::UsageError(std::string("options --particles/--radius/--pressure/--temperature: ") + e.what());
+    }
+    // Part (b) lasts (L_c0 - L_c1)/(2u), (f^(1/3) - 1) sqrt(kT/m)/(2u) crossing times of its final
+    // box, each with N wall hits and more collisions. A wall slower than 1e-5 of the thermal speed
+    // is slower than any adiabat needs and would run for hours: refused before any output.
+    if (study.part_b) {
+      double slowest = d.compression.wall_speed;
+      for (double u : sweep) slowest = std::min(slowest, u);
+      const double thermal = std::sqrt(analysis::boltzmann * g.temperature / g.mass);
+      const double crossings = (std::cbrt(d.compression.volume_factor) - 1.0) * thermal / (2.0 * slowest);
+      constexpr double max_crossings = 1e5;
+      if (crossings > max_crossings) {
+        throw app::UsageError(
+            "options --wall-speed/--sweep-speeds/--temperature/--mass/--volume-factor: the compression at u = " +
+            io::format_number(slowest, 3) + " m/s lasts " + io::format_number(crossings, 3) +
+            " box-crossing times (sqrt(kT/m) = " + io::format_number(thermal, 3) +
+            " m/s; allowed: at most 1e+05, u >= " +
+            io::format_number((std::cbrt(d.compression.volume_factor) - 1.0) * thermal / (2.0 * max_crossings), 3) +
+            " m/s here): raise the wall speed");
+      }
     }
     app::MemoryEstimate memory;  // one gas at a time: part (b) and its sweep build theirs after (a)'s is gone
     memory.options = "--particles";

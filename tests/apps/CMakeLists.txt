@@ -268,6 +268,9 @@ springs_app_test(NAME bonus3.part_a APP bonus3_gas ARGS --scenario ${S}/bonus3_a
          "s['results']['a']['ratio_wall_to_ideal'] > 1.02"
          "s['results']['a']['kinetic_energy_max_relative_change'] < 1e-12"
          "abs(s['results']['centre_side_m'] - 1.25912e-08) < 1e-12")
+# A wall far slower than the molecules (1 m/s at 1e9 K) would compress for hours: refused up front.
+springs_app_test(NAME bonus3.compression_too_slow APP bonus3_gas ARGS --part b --temperature 1e9 EXPECT_CODE 2
+  STDERR_REGEX "options --wall-speed/--sweep-speeds/--temperature/--mass/--volume-factor: the compression at u = 1 m/s lasts [0-9.e+]+ box-crossing times .*allowed: at most 1e\\+05" NO_OUTPUT)
 # (b) Slow walls (u = 10 m/s, 0.03 of the thermal speed) follow the hard-sphere adiabat to 2 %; the
 # sweep's fastest walls heat more; the energy gained is the walls' work.
 springs_app_test(NAME bonus3.part_b APP bonus3_gas ARGS --part b --wall-speed 10 --samples 20 --sweep-speeds 10,300
