@@ -52,7 +52,8 @@ WORK = {
     "bonus3_gas": {"wall-speed": (20.0, 3000.0, True), "pressure": (2e4, 1e7, True)},
 }
 # Work-setting options drawn in every case (the others keep their default in most cases).
-ALWAYS = {"t-end", "steps", "n", "particles", "max-blocks", "block-crossings", "sweep-periods", "decay-dts", "part"}
+ALWAYS = {"t-end", "steps", "n", "particles", "max-blocks", "block-crossings", "sweep-periods", "decay-dts", "part",
+          "seeds"}
 # Text options that take values outside a list (drawn from these).
 TEXT = {
     "decay-dts": lambda r: ",".join(sorted({f"{r.choice([0.005, 0.01, 0.02, 0.05, 0.1, 0.3]):g}"
@@ -63,7 +64,7 @@ TEXT = {
 # Chance that an option is changed from its default in a case.
 CHANGE = 0.25
 
-OPTION = re.compile(r"^\s+--([a-z0-9-]+)(?:,--no-[a-z0-9-]+\{false\})?\s+(NUMBER\|auto|NUMBER|INTEGER|TEXT)?\s*(.*)$")
+OPTION = re.compile(r"^\s+--([a-z0-9-]+)(?:,--no-[a-z0-9-]+\{false\})?\s+(NUMBER\|auto|INTEGER\|auto|NUMBER|INTEGER|TEXT)?\s*(.*)$")
 
 
 def bound(text):
@@ -95,8 +96,8 @@ def parse_help(text):
             if choice:
                 spec["choices"] = [c.strip() for c in choice.group(1).split(",")]
         else:
-            spec["kind"] = "integer" if kind == "INTEGER" else "number"
-            spec["auto"] = kind == "NUMBER|auto"
+            spec["kind"] = "integer" if kind.startswith("INTEGER") else "number"
+            spec["auto"] = kind.endswith("|auto")
             r = re.match(r"([\[(])([^,]+), ([^\])]+)([\])])", allowed)
             if r:
                 spec["range"] = (r.group(1), bound(r.group(2)), bound(r.group(3)), r.group(4))
@@ -149,6 +150,8 @@ def draw_case(r, app, specs):
         elif spec["kind"] == "text":
             if name in TEXT:
                 args += [f"--{name}", TEXT[name](r)]
+        elif name == "seeds":  # floors of the slides' ensemble: a few (auto could run hundreds)
+            args += ["--seeds", str(r.randint(1, 3))]
         else:
             value = draw_number(r, spec, work.get(name))
             if value is not None:
@@ -211,7 +214,7 @@ def run_case(binary, args, out, timeout):
         bad = missing_answers(schema.get("results", []), summary.get("results", {}))
         if bad:
             return "FAIL", "'completed' with answers that have no value: " + ", ".join(bad[:5])
-    if p.returncode == 0 and status in ("failed", "energy drift", "incomplete"):
+    if p.returncode == 0 and status in ("failed", "energy drift", "incomplete", "untrusted"):
         return "FAIL", f"exit 0 with status '{status}'"
     return f"ok:{status}", ""
 
@@ -233,11 +236,12 @@ def main():
         specs[a] = parse_help(subprocess.run([b, "--help"], capture_output=True, text=True, check=True).stdout)
         if len(specs[a]) < 5:
             sys.exit(f"valid_inputs: could not read the options of {a} from its --help")
-    r = random.Random(o.seed)
     cases = []
     for k in range(o.cases):
         a = apps[k % len(apps)]
-        cases.append((k, a, draw_case(r, a, specs[a])))
+        # One generator per case, seeded by (seed, app, case): a new option of one app changes
+        # that app's cases only, and a case can be drawn again on its own.
+        cases.append((k, a, draw_case(random.Random(f"{o.seed}:{a}:{k}"), a, specs[a])))
     os.makedirs(o.work, exist_ok=True)
 
     def one(case):
