@@ -27,6 +27,7 @@ struct Bonus1Options {
   bool sweep = false;
   std::string sweep_speeds = "5";
   long surfaces = 20, threads = 0;
+  app::TimeStep seeds{0.0, true};
   std::string out_dir = "out/bonus1_slide3d";
   app::FrameOptions frames;
 };
@@ -37,8 +38,10 @@ int run_on(const app::Parameters& p, scenes::SlidingObjectDefinition& d, experim
            app::SlideOptionText& text, const Bonus1Options& o, const std::string& floor_name) {
   std::vector<double> speeds;
   if (o.sweep) speeds = app::parse_number_list(o.sweep_speeds, "sweep-v0", {0.0, 1000.0, true, false}, 1);
-  const long at_once =
-      o.sweep ? std::min<long>(app::sweep_threads(o.threads), static_cast<long>(speeds.size()) * o.surfaces) : 1;
+  const auto policy = app::ensemble_policy(o.seeds);
+  const long at_once = std::min<long>(app::sweep_threads(o.threads),
+                                      o.sweep ? static_cast<long>(speeds.size()) * o.surfaces
+                                              : (policy.automatic ? policy.max_floors : policy.floors));
   const TimeStepPlan plan = app::plan_slide<3, Floor>(d, s, text, at_once, &o.frames);
 
   app::Run run("bonus1_slide3d", p, o.out_dir);
@@ -52,6 +55,7 @@ int run_on(const app::Parameters& p, scenes::SlidingObjectDefinition& d, experim
                                           app::SlideFrames3D(recorder, size, 0.15 * d.spacing));
   run.results(r);
   run.set_status(r.run);
+  app::slide_floors<3, Floor>(run, d, s, plan, r, policy, o.threads);
   return run.finish(r.wall_seconds);
 }
 
@@ -74,9 +78,10 @@ int main(int argc, char** argv) {
                       "object (length along --direction, height along y, depth across) slides over rigid spheres on a "
                       "jittered square grid, or with --floor cylinders over the 2D circles extended along z. Defaults: "
                       "exercise 4a's parameters (m = 1, ks = 100, kd = 5, g = 1, dt = 0.01, v0 = 5) on 16 x 8 spheres "
-                      "of R = L. Prints mu from the centre-of-mass velocity over the decelerating phase, the impulse "
-                      "ratio and the energy bookkeeping. Writes slide3d.csv and summary.json to --out. --sweep: mu "
-                      "over many floors.");
+                      "of R = L. Prints mu over the decelerating phase (the floor's impulse ratio -F_t/F_n, and -a/g "
+                      "from the centre-of-mass velocity), over more random floors until it is trusted (--seeds), and "
+                      "the energy bookkeeping. Writes slide3d.csv (the run of --seed) and summary.json to --out. "
+                      "--sweep: mu over many floors for several v0.");
     app::add_slide_options(p, d, s, text, 3);
     p.add("floor", floor, "the rough floor", {"spheres", "cylinders"});
     p.add_flag("sweep", o.sweep, "run --surfaces random floors for each --sweep-v0 instead of a single run");
@@ -84,7 +89,9 @@ int main(int argc, char** argv) {
                [](const std::string& text) { app::number_list(text, {0.0, 1000.0, true, false}, 1); });
     p.add("surfaces", o.surfaces, "random floors (seeds seed, seed+1, ...) per speed in the sweep", "floors",
           app::Range::closed(2, 1e6));
-    p.add("threads", o.threads, "worker threads of the sweep; 0 = one per core", "threads", app::Range::closed(0, 256));
+    app::add_floors_option(p, o.seeds);
+    p.add("threads", o.threads, "worker threads of the sweep and of the floors; 0 = one per core", "threads",
+          app::Range::closed(0, 256));
     p.add_text("out", o.out_dir, "output folder");
     app::add_frame_options(p, o.frames);
     if (!p.parse(argc, argv)) return app::exit_ok;

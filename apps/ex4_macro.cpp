@@ -9,8 +9,10 @@
 #include "common/sliding.hpp"
 
 #include <springs/experiments/slide.hpp>
+#include <springs/interrupt.hpp>
 #include <springs/scenes/sliding_object.hpp>
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -49,14 +51,19 @@ int main(int argc, char** argv) {
     app::SlideOptionText base_text;
     std::string part = "all";
     std::string out_dir = "out/ex4_macro";
+    app::TimeStep seeds{0.0, true};
+    long threads = 0;
     app::Parameters p("ex4_macro",
                       "Exercise 4 (section 3.4): the ex3 object as a macroscopic body with damped springs.\n"
                       "Parts: a) kd = 5, dt = 0.01, v0 = 5;  b) m = 1, g = 10, ks = 1000, kd = 50, L = 1, "
                       "R = 0.75, v0 = 10, dt = 0.005;  c) kd = 5, dt = 0.01, v0 = 4, 60 circles, dropped from 3 "
                       "above the surface with spin 2/time. These part values replace the defaults shown below unless the "
-                      "option is given. Writes <part>.csv and summary.json to --out.");
+                      "option is given. Parts a and b measure mu over more random floors until it is trusted (--seeds). "
+                      "Writes <part>.csv (the run of --seed), <part>_floors.csv and summary.json to --out.");
     p.add("part", part, "which part to run", {"a", "b", "c", "all"});
     app::add_slide_options(p, base, base_settings, base_text);
+    app::add_floors_option(p, seeds);
+    p.add("threads", threads, "worker threads of the floors; 0 = one per core", "threads", app::Range::closed(0, 256));
     p.add_text("out", out_dir, "output folder");
     app::FrameOptions frames;
     frames.speed = 0.5;
@@ -70,6 +77,7 @@ int main(int argc, char** argv) {
     std::vector<scenes::SlidingObjectDefinition> defs;
     std::vector<experiments::SlideSettings> settings;
     std::vector<TimeStepPlan> plans;
+    const auto policy = app::ensemble_policy(seeds);
     for (const auto& name : parts) {
       scenes::SlidingObjectDefinition d = base;
       experiments::SlideSettings s = base_settings;
@@ -83,7 +91,11 @@ int main(int argc, char** argv) {
         }
       }
       app::apply_slide_options(text, d, s);
-      plans.push_back(app::plan_slide<2, CircleSurface>(d, s, text, 1, &frames));
+      const bool floors = name != "c";  // part c asks whether the object tumbles, not for mu
+      const long at_once = floors ? std::min<long>(app::sweep_threads(threads), policy.automatic ? policy.max_floors
+                                                                                                  : policy.floors)
+                                  : 1;
+      plans.push_back(app::plan_slide<2, CircleSurface>(d, s, text, at_once, &frames));
       if (parts.size() == 1) {  // summary.json: the dt and start x used
         base_text.dt = text.dt;
         base_text.start_x = text.start_x;
@@ -108,6 +120,8 @@ int main(int argc, char** argv) {
         run.set_status(RunStatus::interrupted);
         break;
       }
+      if (parts[k] != "c") app::slide_floors<2, CircleSurface>(run, defs[k], settings[k], plans[k], o, policy, threads, parts[k]);
+      if (interrupt_requested()) break;
     }
     return run.finish();
   });

@@ -384,10 +384,11 @@ void study_friction(const Options& o) {
     const TimeStepPlan plan = experiments::plan_slide_time_step<2, CircleSurface>(base, settings);
     const auto r = experiments::run_slide_sweep<2, CircleSurface>(base, settings, plan, {3.0, 5.0, 7.0}, surfaces, 2);
     for (const auto& g : r.groups) {
-      std::printf("%-15s %5.1f %5ld %10.5f %10.5f %10.5f\n", contact_rule_name(rule), g.v0, g.runs, g.mu_mean, g.mu_sd,
-                  g.mu_mean_error);
-      std::fprintf(f, "%s,%.3g,%ld,%.6f,%.6f,%.6f,%ld\n", contact_rule_name(rule), g.v0, g.runs, g.mu_mean, g.mu_sd,
-                   g.mu_mean_error, r.untrusted);
+      const analysis::Estimate mu = g.friction.headline();
+      std::printf("%-15s %5.1f %5ld %10.5f %10.5f %10.5f\n", contact_rule_name(rule), g.v0, g.runs, mu.value,
+                  g.friction.mu_sd, mu.error);
+      std::fprintf(f, "%s,%.3g,%ld,%.6f,%.6f,%.6f,%ld\n", contact_rule_name(rule), g.v0, g.runs, mu.value,
+                   g.friction.mu_sd, mu.error, r.untrusted);
     }
   }
   std::fclose(f);

@@ -65,7 +65,9 @@ def run(build, app, args, out):
         sys.stderr.write("compare_runs.py: no app %s\n" % exe)
         sys.exit(2)
     p = subprocess.run([exe] + args + ["--out", out], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    if p.returncode != 0:
+    # 0, or 3 for an answer the run could not support (status untrusted or incomplete): the
+    # files are whole either way, and it is the same bytes that are compared.
+    if p.returncode not in (0, 3) or not os.path.exists(os.path.join(out, "summary.json")):
         sys.stderr.write("compare_runs.py: %s %s exited with %d:\n%s" % (exe, " ".join(args), p.returncode, p.stderr))
         sys.exit(2)
 

@@ -86,7 +86,8 @@ def generate(build):
         out = os.path.join(work, str(k))
         p = subprocess.run([os.path.join(build, app)] + args + ["--out", out],
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        if p.returncode != 0:
+        # 3: a run too short to support its answer (untrusted, incomplete) still writes its schema.
+        if p.returncode not in (0, 3) or not os.path.exists(os.path.join(out, "schema.json")):
             sys.stderr.write("output_docs.py: %s %s exited with %d:\n%s" % (app, " ".join(args), p.returncode, p.stderr))
             sys.exit(2)
         with open(os.path.join(out, "schema.json")) as f:

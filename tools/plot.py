@@ -212,23 +212,31 @@ def plot_energies(figs, table, stem, title):
     figs.save(fig, stem)
 
 
-def plot_friction(figs, table, friction, stem, title, g=None):
-    """vx_cm against time with the fitted straight line over the fit interval; mu in the legend."""
+def plot_friction(figs, table, friction, stem, title, g=None, floors=None):
+    """vx_cm against time with the fitted straight line over the fit interval; mu in the legend
+    (this floor's, and over the floors when more ran)."""
     t, vx = table["t"], table["vx_cm"]
     fig, ax = plt.subplots()
     ax.plot(t, vx, color="tab:blue", label="%s  (t = 0: %s)" % (symbol("vx_cm"), fmt(vx[0])))
     t0, t1 = friction.get("t_begin"), friction.get("t_end")
     if t0 is not None and t1 is not None and t1 > t0:
         tt = np.array([t0, t1])
-        mu, err = friction["mu"], friction.get("mu_error", float("nan"))
-        label = "fit $v = %s %s %s\\,t$ over t = %s to %s\n$\\mu$ = %s $\\pm$ %s" % (
+        label = "fit $v = %s %s %s\\,t$ over t = %s to %s: $-a/g$ = %s" % (
             fmt(friction["intercept"]), "-" if friction["slope"] < 0 else "+", fmt(abs(friction["slope"])),
-            fmt(t0, 3), fmt(t1, 3), fmt(mu, 3), fmt(err, 2))
-        label += ", $R^2$ = %s" % fmt(friction.get("r_squared", float("nan")), 3)
+            fmt(t0, 3), fmt(t1, 3), fmt(friction.get("mu_deceleration", float("nan")), 3))
         if g is not None:
-            label += ", g = %s" % fmt(g)
-        if not friction.get("trusted", True):
-            label += "\nnot trusted: %s" % friction.get("verdict", "")
+            label += " (g = %s)" % fmt(g)
+        label += "\nthis floor: $\\mu$ = %s" % fmt(friction["mu"], 3)
+        if friction.get("error_dof", 0) > 0:
+            label += " $\\pm$ %s" % fmt(friction.get("mu_error", float("nan")), 2)
+        if floors and floors.get("mu") is not None:
+            label += "\n%s floors: $\\mu$ = %s $\\pm$ %s" % (
+                floors.get("floors", "?"), fmt(floors["mu"], 3), fmt(floors.get("mu_error", float("nan")), 2))
+            judged = floors
+        else:
+            judged = friction
+        if not judged.get("trusted", True):
+            label += "\nnot trusted: %s" % judged.get("verdict", "")
         ax.plot(tt, friction["intercept"] + friction["slope"] * tt, color="tab:red", ls="--", lw=2, label=label)
         ax.axvspan(t0, t1, color="tab:red", alpha=0.06, lw=0)
     ax.set_xlabel(axis_label(table, "t"))
@@ -497,7 +505,7 @@ def draw_slide(figs, table, result, settings, stem, title):
         fmt(settings.get(k, float("nan"))) for k in ("v0", "ks", "kd", "g", "dt"))
     plot_energies(figs, table, stem + "_energy", "%s: energies\n%s" % (title, label))
     if "friction" in result:
-        plot_friction(figs, table, result["friction"], stem + "_vx_cm",
+        plot_friction(figs, table, result["friction"], stem + "_vx_cm", floors=result.get("floors"), title=
                       "%s: $v_{x,\\mathrm{cm}}$ and friction fit\n%s" % (title, label))
 
 
@@ -507,9 +515,9 @@ def draw_ex3(figs, summary):
         table = need(figs.out_dir, ["sweep.csv"])["sweep.csv"]
         fig, ax = plt.subplots()
         ax.plot(table["v0"], table["mu"], "o", color="tab:blue", alpha=0.4, ms=4, label="one surface (seed)")
-        by = [e for e in results.get("by_v0", []) if e.get("mu_mean") is not None]  # a partial sweep may miss speeds
+        by = [e for e in results.get("by_v0", []) if e.get("mu") is not None]  # a partial sweep may miss speeds
         if by:
-            ax.errorbar([e["v0"] for e in by], [e["mu_mean"] for e in by], yerr=[e["mu_mean_error"] for e in by],
+            ax.errorbar([e["v0"] for e in by], [e["mu"] for e in by], yerr=[e["mu_error"] for e in by],
                         fmt="s", color="black", capsize=4, label="mean $\\pm$ its standard error")
         vd = results.get("velocity_dependence", {})
         if vd.get("slope_dmu_dv0") is not None:
@@ -693,8 +701,8 @@ def draw_bonus1(figs, summary):
         table = need(figs.out_dir, ["sweep.csv"])["sweep.csv"]
         fig, ax = plt.subplots()
         ax.plot(table["v0"], table["mu"], "o", color="tab:blue", alpha=0.4, ms=4, label="one floor (seed)")
-        by = [e for e in results.get("by_v0", []) if e.get("mu_mean") is not None]  # a partial sweep may miss speeds
-        ax.errorbar([e["v0"] for e in by], [e["mu_mean"] for e in by], yerr=[e["mu_mean_error"] for e in by],
+        by = [e for e in results.get("by_v0", []) if e.get("mu") is not None]  # a partial sweep may miss speeds
+        ax.errorbar([e["v0"] for e in by], [e["mu"] for e in by], yerr=[e["mu_error"] for e in by],
                     fmt="s", color="black", capsize=4, label="mean $\\pm$ its standard error")
         ax.set_xlabel(axis_label(table, "v0", "initial velocity $v_0$"))
         ax.set_ylabel(axis_label(table, "mu", "friction coefficient $\\mu$"))

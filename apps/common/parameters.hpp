@@ -109,6 +109,21 @@ class Parameters {
         "NUMBER|auto");
   }
 
+  /// An integer in `range` or "auto" (a count the app can choose, e.g. --seeds), held in
+  /// target.value; `auto_meaning` says what auto does.
+  void add_integer_or_auto(const std::string& name, TimeStep& target, const std::string& help, const std::string& unit,
+                           Range range, const std::string& auto_meaning) {
+    const std::string allowed = range.text() + " or auto";
+    add_number<TimeStep>(
+        name, target, unit, range, allowed, "an integer or auto",
+        [allowed](const std::string& t) {
+          return t == "auto" ? TimeStep{0.0, true} : TimeStep{static_cast<double>(parse_integer(t, allowed)), false};
+        },
+        describe(help + "; auto = " + auto_meaning, unit,
+                 target.automatic ? "auto" : std::to_string(static_cast<long>(target.value)), allowed),
+        "INTEGER|auto");
+  }
+
   /// The seed of every random choice the app makes.
   void add_seed(std::uint64_t& target) {
     add_number<std::uint64_t>("seed", target, "", Range::non_negative(), seed_range, "a non-negative integer",

@@ -5,8 +5,9 @@
 /// (results, status, the console's answer block, the files written), on a blow-up (the files
 /// closed whole, the failure recorded, the summary written, exit 3), on energy books that left
 /// their tolerance (status "energy drift", the files whole, exit 3; with --allow-drift the run
-/// goes to its end, exit 0, with status "energy drift allowed" and the drift in the notes) and on a signal (status "interrupted", what finished
-/// kept).
+/// goes to its end, exit 0, with status "energy drift allowed" and the drift in the notes), on a
+/// headline answer that is not supported (status "untrusted", the reason given, exit 3) and on a
+/// signal (status "interrupted", what finished kept).
 ///
 /// The summary's layout, the same for every app: the head (app, version, parameters and their
 /// sources), the entries the app records (the time step, the scene's settings), the status
@@ -82,12 +83,15 @@ class Run {
     missing_ = io::missing_answers(r);
   }
 
-  /// The results of one part of a run (results.<part>), in the order the parts ran.
+  /// The results of one part of a run (results.<part>), in the order the parts ran; the schema
+  /// describes it as `description` ("part <name>" without one).
   template <class R>
-  void part(const std::string& name, const R& r) {
+  void part(const std::string& name, const R& r, const std::string& description = "") {
     results_[name] = to_json(r);
-    results_schema_.push_back(
-        Json{{"name", name}, {"kind", "group"}, {"description", "part " + name}, {"fields", schema_of(r)}});
+    results_schema_.push_back(Json{{"name", name},
+                                   {"kind", "group"},
+                                   {"description", description.empty() ? "part " + name : description},
+                                   {"fields", schema_of(r)}});
     for (const auto& line : answer_lines(r, name + ".")) answers_.push_back(line);
     for (auto& m : io::missing_answers(r, name + ".")) missing_.push_back(std::move(m));
   }
@@ -170,6 +174,11 @@ class Run {
     std::cout << line << "\n";
   }
 
+  /// The run's headline answer is not to be trusted, for the reason `why` (a friction
+  /// estimate's verdict; the reasons of several parts are joined): a run that otherwise ends as
+  /// planned gets status "untrusted" and exit 3, its answers and files written as they are.
+  void distrust(const std::string& why) { untrusted_ += (untrusted_.empty() ? "" : "; ") + why; }
+
   /// The status of a run made of parts, or of a sweep.
   void set_status(RunStatus status) { set_status(status, nullptr); }
   /// The status of a single run: how it ended, the steps taken and the time reached.
@@ -178,8 +187,8 @@ class Run {
   /// Ends a run that reached its end: closes every file (a failed write throws and the summary
   /// is not written), waits for the frames, writes schema.json and summary.json, and prints the
   /// answers, the status and the files written. Returns the exit code: 0, or 3 for an energy
-  /// drift not allowed (energy_check) or for answers without a value (status "incomplete",
-  /// io::missing_answers), or the interrupted code.
+  /// drift not allowed (energy_check), for answers without a value (status "incomplete",
+  /// io::missing_answers) or for an untrusted headline (distrust), or the interrupted code.
   int finish(double run_seconds = 0.0) {
     close_files();
     finish_frames(run_seconds);
@@ -187,7 +196,9 @@ class Run {
     const bool drift_failed = drift_failed_ && !interrupted_;
     if (!drift_notes_.empty()) status_["notes"] = drift_notes_;
     const std::string ended = status_["status"].get<std::string>();
-    const bool incomplete = !drift_failed && (ended == "completed" || ended == "stopped") && !missing_.empty();
+    const bool as_planned = ended == "completed" || ended == "stopped";
+    const bool incomplete = !drift_failed && as_planned && !missing_.empty();
+    const bool untrusted = !drift_failed && !incomplete && as_planned && !untrusted_.empty();
     std::string missing_text;
     for (const auto& name : missing_) missing_text += (missing_text.empty() ? "" : ", ") + name;
     if (drift_failed) {
@@ -197,7 +208,11 @@ class Run {
       status_["status"] = "incomplete";
       status_["simulation_ended"] = ended;
       status_["missing_answers"] = missing_;
-    } else if (!drift_notes_.empty() && (ended == "completed" || ended == "stopped")) {
+    } else if (untrusted) {  // ended as planned, every answer has a value, but the headline is not supported
+      status_["status"] = "untrusted";
+      status_["simulation_ended"] = ended;
+      status_["untrusted_reason"] = untrusted_;
+    } else if (!drift_notes_.empty() && as_planned) {
       // --allow-drift ran it to its end (exit 0), but books that did not hold are not "completed"
       status_["status"] = "energy drift allowed";
       status_["simulation_ended"] = ended;
@@ -215,8 +230,9 @@ class Run {
     for (const auto& f : files_) std::cout << " " << (folder_ / f.name).string();
     std::cout << " " << (folder_ / "schema.json").string() << " " << (folder_ / "summary.json").string() << "\n";
     if (drift_failed) std::cerr << app_ << ": " << drift_notes_.front() << "\n";
+    if (untrusted) std::cerr << app_ << ": untrusted: " << untrusted_ << "\n";
     if (interrupted_) return exit_interrupted;
-    return drift_failed || incomplete ? exit_run_failed : exit_ok;
+    return drift_failed || incomplete || untrusted ? exit_run_failed : exit_ok;
   }
 
  private:
@@ -309,6 +325,7 @@ class Run {
   std::vector<Frames> recorders_;
   bool interrupted_ = false;
   std::vector<std::string> drift_notes_;  // one per drifted part (energy_check)
+  std::string untrusted_;                 // why the headline answer is not trusted (distrust); empty: it is
   bool drift_failed_ = false;             // a drift not allowed: status "energy drift", exit 3
 };
 

@@ -14,6 +14,7 @@
 
 #include <springs/colliders/sphere_floor.hpp>
 #include <springs/experiments/slide.hpp>
+#include <springs/experiments/slide_ensemble.hpp>
 #include <springs/experiments/slide_sweep.hpp>
 #include <springs/io/csv_writer.hpp>
 #include <springs/io/describe.hpp>
@@ -106,7 +107,26 @@ inline void add_slide_options(Parameters& p, scenes::SlidingObjectDefinition& d,
         "length/time", Range::non_negative());
   p.add("fit-skip", s.fit_skip, "time after the first contact left out of the friction fit", "time",
         Range::non_negative());
+  p.add("mu-tolerance", s.friction.max_relative_half_width,
+        "mu is trusted when its 95 % interval is within +- this share of mu", "1",
+        Range::positive(1));
   add_memory_option(p, text.max_memory);
+}
+
+/// --seeds: the floors (seeds seed, seed+1, ...) mu is measured over (experiments::EnsemblePolicy).
+inline void add_floors_option(Parameters& p, TimeStep& seeds) {
+  p.add_integer_or_auto("seeds", seeds,
+                        "floors (random surfaces of seeds seed, seed+1, ...) the friction coefficient is measured "
+                        "over; 1 = this run's floor alone",
+                        "floors", Range::closed(1, 4096),
+                        "this floor alone if its mu is trusted, else 8, 16, ..., 256 floors until it is");
+}
+
+inline experiments::EnsemblePolicy ensemble_policy(const TimeStep& seeds) {
+  experiments::EnsemblePolicy policy;
+  policy.automatic = seeds.automatic;
+  policy.floors = seeds.automatic ? 1 : static_cast<long>(seeds.value);
+  return policy;
 }
 
 /// The worker threads of a sweep: --threads, or one per core for 0.
@@ -155,7 +175,7 @@ inline void apply_slide_options(const SlideOptionText& text, scenes::SlidingObje
 /// back into `text` (for summary.json); call before any output. Refuses a start that is not finite, a stability
 /// estimate that under- or overflows, and (plan_time_step) too few or too many steps.
 /// The memory of `at_once` runs side by side (slide_memory) is checked first (--max-memory),
-/// before the object is built.
+/// before the object is built, and again with the samples of the analysis once the step is known.
 template <int Dim, class Floor>
 TimeStepPlan plan_slide(const scenes::SlidingObjectDefinition& d, experiments::SlideSettings& s, SlideOptionText& text,
                         long at_once = 1, const FrameOptions* frames = nullptr) {
@@ -168,6 +188,12 @@ TimeStepPlan plan_slide(const scenes::SlidingObjectDefinition& d, experiments::S
     throw UsageError("the sliding object: the stability estimate underflows: the parameters (--ks, --kd, --mass) are "
                      "too extreme to simulate");
   }
+  // With the step known, the samples of the analysis (t, v_slide, J.u, J_y at every dt) join the estimate.
+  MemoryEstimate memory = slide_memory<Dim, Floor>(d, at_once, frames);
+  memory.add(static_cast<double>(std::max(1L, at_once)) * static_cast<double>(experiments::slide_series_capacity(plan.steps)),
+             4.0 * sizeof(double), "samples of the analysis");
+  memory.options += "/--t-end/--dt";
+  check_memory(memory, text.max_memory);
   s.step.dt = plan.dt;
   s.step.automatic = false;
   text.dt.value = plan.dt;
@@ -224,6 +250,45 @@ experiments::SlideOutcome<Dim> slide_into(Run& run, const std::string& csv_name,
   return o;
 }
 
+/// mu of the slide `first` over the floors --seeds asks for (experiments::run_slide_ensemble),
+/// after the run itself. When more than one floor ran: the ensemble's block (results.floors, or
+/// results.<part>_floors for a part of a run) and OUT/floors.csv (<part>_floors.csv; one row per
+/// finished floor, the columns of sweep.csv). The run is distrusted (status "untrusted", exit 3)
+/// when its headline mu is not trusted, with the reason and what to change. A slide whose own
+/// energy books failed, or that was interrupted, ends on its own status and runs no more floors.
+template <int Dim, class Floor>
+void slide_floors(Run& run, const scenes::SlidingObjectDefinition& d, const experiments::SlideSettings& s,
+                  const TimeStepPlan& plan, const experiments::SlideOutcome<Dim>& first,
+                  const experiments::EnsemblePolicy& policy, long threads_option, const std::string& part = "") {
+  if (!first.ledger.kept() || first.run.status == RunStatus::interrupted) return;
+  const auto e = experiments::run_slide_ensemble<Dim, Floor>(d, s, plan, first, policy, sweep_threads(threads_option));
+  const std::string prefix = part.empty() ? "" : part + "_";
+  if (!e.single()) {
+    run.part(prefix + "floors", e,
+             "mu over the floors of seeds seed, seed+1, ... (--seeds)" + (part.empty() ? "" : ", part " + part));
+    io::CsvWriter& csv = run.table<experiments::SweepRun<Dim>>(prefix + "floors.csv");
+    for (const auto& x : e.runs) {
+      if (x.finished) io::write_row(csv, x);
+    }
+    const analysis::Estimate m = e.friction.headline();
+    std::cout << (part.empty() ? "" : "(" + part + ") ") << "mu over " << e.floors << " floors: ";
+    if (e.friction.measured < 2) {
+      std::cout << "no answer: " << e.friction.verdict << "\n";
+    } else {
+      std::cout << io::format_number(m.value, 4) << " +- " << io::format_number(m.error, 2)
+              << " (95 % interval [" << io::format_number(m.low_95(), 4) << ", " << io::format_number(m.high_95(), 4)
+              << "]); -a/g " << io::format_number(e.friction.deceleration.value, 4) << " (F_n = "
+              << io::format_number(e.friction.normal_force_ratio(), 3) << " M g); " << e.friction.trusted_runs << " of "
+              << e.friction.measured << " floors trusted alone; " << e.friction.verdict << "\n";
+    }
+  }
+  if (e.partial) run.set_status(RunStatus::interrupted);
+  if (!e.trusted()) {
+    run.distrust((part.empty() ? "" : part + ": ") + "mu " + (e.single() ? "of this floor" : "over the floors") +
+                 ": " + e.verdict() + (e.floors < 256 ? " (more floors: --seeds N or --seeds auto)" : ""));
+  }
+}
+
 /// Runs the sweep (experiments::run_slide_sweep) and ends the run: OUT/sweep.csv (finished runs
 /// only), the summary, the answer. An interrupted sweep is marked so, reports what finished and
 /// draws a conclusion only where every speed kept at least two runs.
@@ -240,7 +305,18 @@ int slide_sweep(Run& run, const scenes::SlidingObjectDefinition& d, const experi
     if (x.finished) io::write_row(csv, x);
   }
   run.results(r);
+  std::string untrusted;
+  for (const auto& g : r.groups) {
+    const auto& m = g.friction;
+    std::cout << "v0 = " << io::format_number(g.v0) << ": mu = " << io::format_number(m.headline().value, 4)
+              << " +- " << io::format_number(m.headline().error, 2) << " over " << m.measured
+              << " floors (" << m.trusted_runs << " trusted alone; mean of those "
+              << (m.trusted_runs > 0 ? io::format_number(m.trusted_only.value, 4) : std::string("none")) << "): "
+              << m.verdict << "\n";
+    if (!m.trusted) untrusted += (untrusted.empty() ? "" : "; ") + ("v0 = " + io::format_number(g.v0) + ": " + m.verdict);
+  }
   run.set_status(r.partial ? RunStatus::interrupted : RunStatus::completed);
+  if (!untrusted.empty()) run.distrust("mu not trusted at " + untrusted + " (more floors: --surfaces N)");
   return run.finish();
 }
 

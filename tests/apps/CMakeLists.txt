@@ -113,22 +113,39 @@ springs_app_test(NAME ex2.blow_up_reported APP ex2_spring ARGS --part a --dt 0.5
   CHECKS "s['status'] == 'failed'" "s['failed_at_step'] > 0")
 
 # ---- ex3 ------------------------------------------------------------------------------------------
+# The README's main job: mu over as many floors as it takes (--seeds auto) is trusted, its 95 %
+# interval within +-10 % of it; one 16-circle floor alone has no error of its own.
 springs_app_test(NAME ex3.default_v7 APP ex3_micro ARGS --v0 7
   CHECKS "s['status'] == 'stopped'" "s['results']['end'] == 'left_surface'"
-         "0.05 < s['results']['friction']['mu'] < 0.4" "s['results']['friction']['mu_error'] > 0"
-         "abs(s['results']['mu_from_impulse'] - s['results']['friction']['mu']) < 0.05"
+         "s['results']['floors']['trusted']" "s['results']['floors']['measured_runs'] >= 8"
+         "0.1 < s['results']['floors']['mu'] < 0.3"
+         "s['results']['floors']['mu_ci95'][1] - s['results']['floors']['mu_ci95'][0] <= 0.2 * s['results']['floors']['mu']"
+         "s['results']['floors']['mu_ci95'][0] < s['results']['floors']['mu'] < s['results']['floors']['mu_ci95'][1]"
+         "0.05 < s['results']['friction']['mu'] < 0.4" "s['results']['friction']['error_dof'] == 0"
+         "0.6 < s['results']['friction']['normal_force_ratio'] < 1.4"
          "s['results']['energy']['max_total_drift_relative_to_initial_kinetic'] < 2e-3"
-         "s['results']['wall_seconds'] < 1.0" "s['parameters']['v0'] == 7")
+         "s['parameters']['v0'] == 7" "s['files'][1]['file'] == 'floors.csv'"
+         "s['files'][1]['rows'] == s['results']['floors']['finished_runs']")
 springs_app_test(NAME ex3.scenario_v3 APP ex3_micro ARGS --scenario ${S}/ex3_v3.toml
   CHECKS "s['parameter_sources']['v0'] == 'scenario'" "s['results']['end'] == 'left_surface'"
          "0.05 < s['results']['friction']['mu'] < 0.4")
 springs_app_test(NAME ex3.long_surface_trusted APP ex3_micro ARGS --v0 3 --circles 200
-  CHECKS "s['results']['end'] == 'stopped'" "s['results']['friction']['trusted']"
+  CHECKS "s['results']['end'] == 'stopped'" "s['results']['floors']['trusted']"
          "s['results']['friction']['r_squared'] > 0.95")
-springs_app_test(NAME ex3.short_run_flagged APP ex3_micro ARGS --t-end 0.2
-  CHECKS "s['results']['end'] == 't_end'" "not s['results']['friction']['trusted']")
-springs_app_test(NAME ex3.sweep APP ex3_micro ARGS --sweep --surfaces 5
-  CHECKS "len(s['results']['by_v0']) == 3" "s['results']['by_v0'][2]['runs'] == 5"
+# Too short to measure: one stage of floors (more cannot lengthen the phase) and no mu over them:
+# status incomplete, exit 3, the verdict saying why.
+springs_app_test(NAME ex3.short_run_flagged APP ex3_micro ARGS --t-end 0.2 EXPECT_CODE 3
+  STDERR_REGEX "incomplete: no value for floors.mu"
+  CHECKS "s['results']['end'] == 't_end'" "not s['results']['friction']['trusted']" "s['status'] == 'incomplete'"
+         "s['simulation_ended'] == 'completed'" "s['results']['floors']['floors'] == 8"
+         "s['missing_answers'] == ['floors.mu']" "s['results']['floors']['verdict'].startswith('fewer than two runs')")
+# 5 floors per speed are too few for +-10 %: every speed is reported, counted untrusted, and the
+# sweep ends with status untrusted naming them (exit 3), its files whole.
+springs_app_test(NAME ex3.sweep APP ex3_micro ARGS --sweep --surfaces 5 EXPECT_CODE 3
+  STDERR_REGEX "untrusted: mu not trusted at v0 = 3: mu too uncertain"
+  CHECKS "len(s['results']['by_v0']) == 3" "s['results']['by_v0'][2]['finished_runs'] == 5"
+         "s['status'] == 'untrusted'" "s['results']['trusted_speeds'] < 3"
+         "all(g['measured_runs'] == 5 and g['mu_error'] > 0 for g in s['results']['by_v0'])"
          "s['results']['failed_runs'] == 0"
          "s['results']['velocity_dependence']['ci95'][0] < s['results']['velocity_dependence']['slope_dmu_dv0'] < s['results']['velocity_dependence']['ci95'][1]")
 springs_app_test(NAME ex3.rk4 APP ex3_micro ARGS --v0 7 --integrator rk4
@@ -141,7 +158,7 @@ springs_app_test(NAME ex3.long_surface_creep APP ex3_micro ARGS --v0 7 --circles
          "0.3 < s['results']['phases']['creep_mean_speed'] < 1.5")
 springs_app_test(NAME ex3.direction_180_positions APP ex3_micro ARGS --v0 7 --direction 180 --layout positions
   CHECKS "s['results']['direction_of_travel'][0] == -1" "s['results']['end'] == 'left_surface'"
-         "0.05 < s['results']['mu_from_impulse'] < 0.4" "s['parameters']['layout'] == 'positions'")
+         "0.05 < s['results']['friction']['mu_impulse'] < 0.4" "s['parameters']['layout'] == 'positions'")
 springs_app_test(NAME ex3.bad_direction_2d APP ex3_micro ARGS --direction 90 EXPECT_CODE 2
   STDERR_REGEX "option --direction: value 90.* is not allowed in 2D" NO_OUTPUT)
 springs_app_test(NAME ex3.bad_sweep_list APP ex3_micro ARGS --sweep --sweep-v0 3,x EXPECT_CODE 2
@@ -152,7 +169,7 @@ springs_app_test(NAME ex3.bad_sweep_list APP ex3_micro ARGS --sweep --sweep-v0 3
 # the CSV whole and ending at the crossing. Split-step keeps the same run to 0.06 % (its O(dt^2)
 # per contact; measured), so it completes; with --allow-drift the mirror run reaches t_end too
 # (exit 0) and its status says it drifted. Each takes under 2 s.
-set(long_slide --circles 1000 --v0 5 --stop-speed 0 --start-x 500 --t-end 1500 --seed 1)
+set(long_slide --circles 1000 --v0 5 --stop-speed 0 --start-x 500 --t-end 1500 --seed 1 --seeds 1)
 springs_app_test(NAME ex3.drift_mirror_stops APP ex3_micro ARGS ${long_slide} --contact mirror EXPECT_CODE 3
   STDERR_REGEX "energy drift: largest .E.t. - E.0.. = [0-9.]+ % of .E.0.. at t = [0-9.]+ .tolerance 5 %.; it crossed the tolerance at t = 8[0-9][0-9].[0-9]+; likely cause: the mirror contact rule.*use --contact split-step.*smaller --dt"
   WHOLE_ROWS ex3.csv
@@ -160,8 +177,9 @@ springs_app_test(NAME ex3.drift_mirror_stops APP ex3_micro ARGS ${long_slide} --
          "not s['results']['energy_ledger']['kept']" "800 < s['results']['energy_ledger']['first_crossing_time'] < 900"
          "s['results']['energy_ledger']['first_crossing_time'] == s['results']['time_reached']"
          "s['results']['energy_ledger']['balance'] == 'E(t) - E(0)'" "'crossed the tolerance' in s['error']")
-springs_app_test(NAME ex3.drift_split_step_keeps APP ex3_micro ARGS ${long_slide}
-  CHECKS "s['status'] == 'completed'" "s['parameters']['contact'] == 'split-step'"
+# One floor alone (--seeds 1) has no error of its own: untrusted (exit 3), its energy books kept.
+springs_app_test(NAME ex3.drift_split_step_keeps APP ex3_micro ARGS ${long_slide} EXPECT_CODE 3
+  CHECKS "s['status'] == 'untrusted'" "s['simulation_ended'] == 'completed'" "s['parameters']['contact'] == 'split-step'"
          "s['parameter_sources']['contact'] == 'default'" "s['parameters']['start_x'] == 500"
          "s['results']['contact_rule'] == 'split-step'" "s['results']['energy_ledger']['kept']"
          "s['results']['energy_ledger']['max_drift'] < 2e-3" "s['results']['energy_ledger']['first_crossing_time'] is None"
@@ -219,8 +237,8 @@ if(SPRINGS_HAVE_RENDER)
     CHECKS "s['frames']['d']['frames'] == 31" "s['frames']['d']['worker_ms_per_frame'] > 0")
   springs_app_test(NAME frames.ex1 APP ex1_random ARGS --steps 30 --frames --size 160x90
     CHECKS "s['frames']['frames'] == 10")
-  springs_app_test(NAME frames.ex3 APP ex3_micro ARGS --v0 7 --t-end 0.2 --frames --size 320x180
-    CHECKS "s['frames']['frames'] >= 24")
+  springs_app_test(NAME frames.ex3 APP ex3_micro ARGS --v0 7 --t-end 0.2 --seeds 1 --frames --size 320x180
+    EXPECT_CODE 3 CHECKS "s['frames']['frames'] >= 24" "s['status'] == 'untrusted'")  # 0.2 is too short for mu
 else()
   springs_app_test(NAME frames.unavailable APP ex2_spring ARGS --part a --frames EXPECT_CODE 2
     STDERR_REGEX "this build has no rendering" NO_OUTPUT)
@@ -229,8 +247,8 @@ endif()
 # ---- bonus1 ---------------------------------------------------------------------------------------
 springs_app_test(NAME bonus1.default APP bonus1_slide3d ARGS --scenario ${S}/bonus1_default.toml
   CHECKS "s['status'] == 'stopped'" "s['results']['end'] == 'left_surface'" "s['parameters']['floor'] == 'spheres'"
-         "0.05 < s['results']['friction']['mu'] < 0.4" "s['results']['friction']['trusted']"
-         "abs(s['results']['mu_from_impulse'] - s['results']['friction']['mu']) < 0.05"
+         "0.05 < s['results']['friction']['mu'] < 0.4" "s['results']['floors']['trusted']"
+         "0.8 < s['results']['floors']['normal_force_ratio'] < 1.2"
          "len(s['results']['impulse']) == 3" "s['results']['energy']['dissipated'] > 0"
          "s['results']['stability']['substeps'] == 1")
 springs_app_test(NAME bonus1.micro APP bonus1_slide3d ARGS --scenario ${S}/bonus1_micro.toml
@@ -238,12 +256,12 @@ springs_app_test(NAME bonus1.micro APP bonus1_slide3d ARGS --scenario ${S}/bonus
          "s['results']['energy']['max_total_drift_relative_to_initial_kinetic'] < 2e-3")
 # One layer on cylinders is the 2D run of ex4a (tests/experiments/test_slide3d.cpp checks it to round-off).
 springs_app_test(NAME bonus1.cylinders_one_layer APP bonus1_slide3d ARGS --floor cylinders --layers 1
-  CHECKS "s['parameters']['floor'] == 'cylinders'" "s['results']['contacts'] == 27" "abs(s['results']['friction']['mu'] - 0.158517) < 1e-5")
+  CHECKS "s['parameters']['floor'] == 'cylinders'" "s['results']['contacts'] == 27" "abs(s['results']['friction']['mu'] - 0.175243) < 1e-5")
 springs_app_test(NAME bonus1.direction_45 APP bonus1_slide3d ARGS --direction 45 --circles 40 --floor-depth 40 --layout positions
-  CHECKS "abs(s['results']['direction_of_travel'][0] - 0.5 ** 0.5) < 1e-12" "s['results']['friction']['trusted']"
+  CHECKS "abs(s['results']['direction_of_travel'][0] - 0.5 ** 0.5) < 1e-12" "s['results']['floors']['trusted']"
          "s['parameters']['layout'] == 'positions'")
-springs_app_test(NAME bonus1.sweep APP bonus1_slide3d ARGS --sweep --surfaces 3 --sweep-v0 4,6
-  CHECKS "s['results']['finished_runs'] == 6" "not s['results']['partial']" "'ci95' in s['results']['velocity_dependence']")
+springs_app_test(NAME bonus1.sweep APP bonus1_slide3d ARGS --sweep --surfaces 3 --sweep-v0 4,6 EXPECT_CODE 3
+  CHECKS "s['status'] == 'untrusted'" "s['results']['finished_runs'] == 6" "not s['results']['partial']" "'ci95' in s['results']['velocity_dependence']")
 springs_app_test(NAME bonus1.bad_layers APP bonus1_slide3d ARGS --layers 0 EXPECT_CODE 2
   STDERR_REGEX "option --layers: value 0 is not allowed .allowed: .1, 1000..\n" NO_OUTPUT)
 springs_app_test(NAME bonus1.bad_direction APP bonus1_slide3d ARGS --direction nan EXPECT_CODE 2
@@ -253,8 +271,8 @@ springs_app_test(NAME bonus1.object_does_not_fit APP bonus1_slide3d ARGS --circl
 springs_app_test(NAME bonus1.unstable_refused APP bonus1_slide3d ARGS --ks 1000 --kd 50 --dt 0.01 --substeps 1 EXPECT_CODE 2
   STDERR_REGEX "dt/substeps = 0.01 is not below the leapfrog stability limit" NO_OUTPUT)
 if(SPRINGS_HAVE_RENDER)
-  springs_app_test(NAME frames.bonus1 APP bonus1_slide3d ARGS --t-end 0.2 --frames --size 160x90
-    CHECKS "s['frames']['frames'] >= 12")
+  springs_app_test(NAME frames.bonus1 APP bonus1_slide3d ARGS --t-end 0.2 --seeds 1 --frames --size 160x90
+    EXPECT_CODE 3 CHECKS "s['frames']['frames'] >= 12" "s['status'] == 'untrusted'")  # 0.2 is too short for mu
 endif()
 
 # ---- bonus3_gas -----------------------------------------------------------------------------------

@@ -253,7 +253,7 @@ TEST_CASE("One layer on cylinders reproduces the 2D run on the same circles", "[
   // chaotic contacts over ~600 steps to at most ~1e-10).
   CHECK_THAT(r3.final.total(), WithinRel(r2.final.total(), 1e-9));
   CHECK_THAT(r3.friction.mu, WithinRel(r2.friction.mu, 1e-9));
-  CHECK_THAT(r3.mu_from_impulse, WithinRel(r2.mu_from_impulse, 1e-9));
+  CHECK_THAT(r3.friction.deceleration.value, WithinRel(r2.friction.deceleration.value, 1e-9));
   CHECK(std::abs(r3.impulse[2]) == 0.0);  // a cylinder pushes only in x-y
 }
 
@@ -308,8 +308,8 @@ TEST_CASE("The 3D slide in any direction travels along it and stops or leaves th
     CHECK((r.end == "stopped" || r.end == "left_surface"));
     // Friction opposes the motion along u: the tangential impulse points back along -u.
     CHECK(r.impulse.dot(r.travel) < 0.0);
-    CHECK(r.mu_from_impulse > 0.05);
-    CHECK(r.mu_from_impulse < 0.5);
+    CHECK(r.friction.impulse.value > 0.05);
+    CHECK(r.friction.impulse.value < 0.5);
   }
   // An object that cannot fit over the floor is refused: 8 long along x over 4 spheres.
   d.direction = 0.0;
@@ -328,7 +328,7 @@ TEST_CASE("In 2D the slide goes towards -x with direction 180", "[sliding]") {
   const auto r = experiments::run_slide<2, CircleSurface>(d, s, experiments::plan_slide_time_step<2, CircleSurface>(d, s));
   CHECK(r.travel[0] == -1.0);
   CHECK(r.end == "left_surface");
-  CHECK(r.mu_from_impulse > 0.05);
+  CHECK(r.friction.impulse.value > 0.05);
   d.direction = 90.0;
   CHECK_THROWS_AS(scenes::make_sliding_object(d), std::invalid_argument);
 }

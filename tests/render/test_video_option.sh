@@ -22,8 +22,9 @@ mkdir -p "$work"
 status=0
 fail() { echo "FAIL: $*"; status=1; }
 
-# 1. A whole video.
-"$app" --v0 7 --t-end 0.2 --size 320x180 --video "$work/run.mp4" --out "$work/out"
+# 1. A whole video. (0.2 time units are too short to measure mu: exit 3, status untrusted, the
+# files and the video whole.)
+"$app" --v0 7 --t-end 0.2 --seeds 1 --size 320x180 --video "$work/run.mp4" --out "$work/out" || [[ $? -eq 3 ]]
 [[ -f "$work/run.mp4" ]] || fail "no run.mp4"
 [[ ! -e "$work/run.mp4.partial" ]] || fail "run.mp4.partial left behind"
 [[ ! -e "$work/out/frames" ]] || fail "a frame folder was written with --video"
@@ -41,7 +42,7 @@ mkdir -p "$work/bin"
 printf '#!/bin/sh\nhead -c 1000 >/dev/null\nexit 1\n' > "$work/bin/ffmpeg"
 chmod +x "$work/bin/ffmpeg"
 set +e
-PATH="$work/bin:$PATH" "$app" --v0 7 --t-end 0.2 --size 320x180 --video "$work/fail.mp4" --out "$work/out2" \
+PATH="$work/bin:$PATH" "$app" --v0 7 --t-end 0.2 --seeds 1 --size 320x180 --video "$work/fail.mp4" --out "$work/out2" \
   2> "$work/fail.err"
 code=$?
 set -e

@@ -10,9 +10,10 @@ add_test(NAME tools.plot
 set_tests_properties(tools.plot PROPERTIES LABELS tools SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # ---- bonus1_slide3d: a single run and a small sweep through plot.py ----
+# (3 floors per speed leave mu untrusted: the sweep exits 3 with its files whole.)
 add_test(NAME tools.plot_bonus1
          COMMAND sh -c "/usr/bin/python3 -c 'import matplotlib, numpy' 2>/dev/null || exit 77; set -e; \
-rm -rf \"$2\"; \"$1\" --out \"$2/run\" >/dev/null; \"$1\" --sweep --surfaces 3 --out \"$2/sweep\" >/dev/null; \
+rm -rf \"$2\"; \"$1\" --out \"$2/run\" >/dev/null; { \"$1\" --sweep --surfaces 3 --out \"$2/sweep\" >/dev/null || test $? -eq 3; }; \
 /usr/bin/python3 \"$0\" \"$2/run\"; /usr/bin/python3 \"$0\" \"$2/sweep\"; \
 test -s \"$2/run/plots/bonus1_vx_cm.png\"; test -s \"$2/sweep/plots/bonus1_mu_sweep.png\""
                  ${springs_plot_py} $<TARGET_FILE:bonus1_slide3d> ${CMAKE_CURRENT_BINARY_DIR}/plot_bonus1)

@@ -2,7 +2,7 @@
 /// \file slide.hpp
 /// The slide experiment of exercises 3 and 4 and bonus exercise 1, for any Dim and floor: the
 /// time step, the run with its CSV and observers, the end of the slide, the energy bookkeeping,
-/// the friction fit over the decelerating phase, the creep after it, and the impulse estimate.
+/// the friction coefficient over the decelerating phase by its two estimators, and the creep after it.
 /// Apps and tests call the same run_slide.
 
 #include <springs/analysis/friction.hpp>
@@ -35,6 +35,7 @@ struct SlideSettings {
   double stop_speed = 0.05;  ///< the object has stopped when |v_cm| falls below this [length/time]
   double fit_skip = 0.0;     ///< time after the first contact left out of the friction fit [time]
   analysis::PhaseCriteria phases;  ///< when a slow tail is a creep, left out of the fit
+  analysis::FrictionCriteria friction;  ///< when mu is trusted (--mu-tolerance sets its interval width)
   double drift_tolerance = default_drift_tolerance;   ///< relative energy drift the ledger allows (EnergyLedger) [1]
   bool stop_on_drift = false;      ///< end the slide at the first sample beyond drift_tolerance
 
@@ -47,6 +48,12 @@ struct SlideSettings {
     return r;
   }
 };
+
+/// The samples a slide keeps for its analysis (t, v_slide, J.u, J_y at every dt): one per step
+/// of dt and the start, at most 2^24 (a longer run keeps its first 2^24 steps of dt: 537 MB).
+inline std::size_t slide_series_capacity(long steps) {
+  return static_cast<std::size_t>(std::min(steps + 1, 1L << 24));
+}
 
 /// The time step of the slide for a built sliding object: the stability estimate of its
 /// springs, then plan_time_step. Throws std::invalid_argument for a refused step.
@@ -102,13 +109,13 @@ struct SlideOutcome {
   std::string end = "t_end";        ///< left_surface, stopped, t_end, energy_drift or interrupted
   Vector<Dim> travel = Vector<Dim>::Zero();  ///< u, the unit direction of travel (sign of v0 times e)
   double first_contact_time = -1.0; ///< time of the first reflection; -1 if none [time]
+  double last_contact_time = -1.0;  ///< time of the last reflection; -1 if none [time]
   analysis::SlidingPhases phases;   ///< deceleration, and the creep after it
-  analysis::FrictionFit friction;   ///< v_slide(t) over the deceleration
+  analysis::FrictionFit friction;   ///< mu over the deceleration: from v_slide(t) and from the floor's impulse
   long contacts = 0;                ///< reflections
   long contact_fallbacks = 0;       ///< contacts the rule handed to a simpler one (the floor's fallbacks)
   std::string contact_rule;         ///< the floor's contact rule (contact_rule.hpp)
-  Vector<Dim> impulse = Vector<Dim>::Zero();  ///< impulse the floor gave [mass length/time]
-  double mu_from_impulse = 0.0;     ///< -J.u / J_y: tangential over normal impulse [1]
+  Vector<Dim> impulse = Vector<Dim>::Zero();  ///< impulse the floor gave over the whole run [mass length/time]
   Energies initial, final;
   double internal_initial = 0.0, internal_final = 0.0;            ///< internal kinetic energy [energy]
   double translational_initial = 0.0, translational_final = 0.0;  ///< 1/2 M V_cm^2 [energy]
@@ -137,9 +144,9 @@ struct NoSlideObserver {
 /// Runs one slide with the planned step until the object leaves the floor, stops, or t_end (or,
 /// with stop_on_drift, the energy books first leave drift_tolerance: end "energy_drift");
 /// writes a CSV row (the columns of describe(SlideSample)) every sample_every steps of dt and at
-/// the end when `csv` is given; calls on_step(t, model) at every dt (frames). Samples v_slide at
-/// every dt for the phase split and the friction fit (buffers reserved up front, so the loop does
-/// not allocate). Keeps the energy books (EnergyLedger) at every dt: without damping E(t) - E(0);
+/// the end when `csv` is given; calls on_step(t, model) at every dt (frames). Samples v_slide and
+/// the floor's cumulative impulse (J.u, J_y) at every dt for the phase split and the two friction
+/// estimators (buffers reserved up front, so the loop does not allocate). Keeps the energy books (EnergyLedger) at every dt: without damping E(t) - E(0);
 /// with kd > 0 also the damping's power dissipation_rate (Eq. 5's kd (r^ . dv)^2 per spring, at
 /// the synchronised velocities), integrated by the trapezoid rule over dt.
 /// Throws SimulationError if the state stops being finite.
@@ -165,10 +172,9 @@ SlideOutcome<Dim> run_slide(const scenes::SlidingObjectDefinition& d, const Slid
   out.travel = scenes::slide_direction<Dim>(d.direction) * (d.v0 < 0.0 ? -1.0 : 1.0);
   const Vector<Dim> u = out.travel;
 
-  std::vector<double> t_series, v_series;
-  const std::size_t capacity = static_cast<std::size_t>(std::min(user_steps + 1, 1L << 24));
-  t_series.reserve(capacity);
-  v_series.reserve(capacity);
+  std::vector<double> t_series, v_series, jt_series, jn_series;
+  const std::size_t capacity = slide_series_capacity(user_steps);
+  for (auto* series : {&t_series, &v_series, &jt_series, &jn_series}) series->reserve(capacity);
   // The object's pitch: the angle of its bottom edge (particle 0 to particle Nc-1, or to particle
   // Nc in a single column) in the plane of u and e_y, unwrapped from sample to sample.
   const Index edge_end = d.cols > 1 ? d.cols - 1 : (d.rows > 1 ? d.cols : 0);
@@ -181,14 +187,33 @@ SlideOutcome<Dim> run_slide(const scenes::SlidingObjectDefinition& d, const Slid
   bool moving = false;
   scenes::SlideState state = scenes::SlideState::sliding;
   SlideSample<Dim> sample;
+  long contacts_seen = 0;
+  // The samples just before the first and the last contact: the decelerating phase runs from
+  // one to the other, so that it starts and ends just before a kick from the floor (the object
+  // hops from circle to circle): it holds every kick but the last, once each, and a
+  // least-squares slope over it is not biased by where the kicks fall (from just after one
+  // kick to just after another, it would be, by about one kick in the dozen of a slide).
+  double previous_t = 0.0, before_first_contact = 0.0, before_last_contact = 0.0;
   const auto observe = [&](long step, double t, const Matrix<Dim>& v) {
     on_step(t, model);
     const long n = step / k;
     const Vector<Dim> vcm = model.system.centre_of_mass_velocity(v);
-    if (out.first_contact_time < 0.0 && floor.contacts > 0) out.first_contact_time = t;
+    if (floor.contacts > contacts_seen) {
+      if (contacts_seen == 0) {
+        out.first_contact_time = t;
+        before_first_contact = previous_t;
+      }
+      contacts_seen = floor.contacts;
+      out.last_contact_time = t;
+      before_last_contact = previous_t;
+    }
+    previous_t = t;
     if (t_series.size() < capacity) {
+      const Vector<Dim> j = scenes::floor_impulse<Dim>(floor);
       t_series.push_back(t);
       v_series.push_back(vcm.dot(u));
+      jt_series.push_back(j.dot(u));
+      jn_series.push_back(j[1]);
     }
     const double a = edge_angle();
     angle += std::remainder(a - previous_angle, 2.0 * 3.14159265358979323846);
@@ -246,10 +271,12 @@ SlideOutcome<Dim> run_slide(const scenes::SlidingObjectDefinition& d, const Slid
   out.contact_fallbacks = floor.fallbacks;
   out.contact_rule = contact_rule_name(floor.rule);
   out.impulse = scenes::floor_impulse<Dim>(floor);
-  out.mu_from_impulse = out.impulse[1] > 0.0 ? -out.impulse.dot(u) / out.impulse[1] : 0.0;
-  const double t_fit = out.first_contact_time >= 0.0 ? out.first_contact_time + s.fit_skip : out.run.time + 1.0;
+  const double t_fit = out.first_contact_time >= 0.0 ? before_first_contact + s.fit_skip : out.run.time + 1.0;
   out.phases = analysis::split_sliding_phases(t_series, v_series, t_fit, s.phases);
-  out.friction = analysis::estimate_friction(t_series, v_series, d.g, t_fit, out.phases.t_break);
+  // The decelerating phase ends at the creep, or just before the last contact: after it the
+  // object flies off the floor's end with no force on it but gravity, which is no sliding.
+  const double t_last = std::min(out.phases.t_break, out.last_contact_time >= 0.0 ? before_last_contact : out.run.time);
+  out.friction = analysis::estimate_friction(t_series, v_series, jt_series, jn_series, d.g, t_fit, t_last, s.friction);
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return out;
 }
@@ -260,13 +287,14 @@ void describe(F& f, const SlideOutcome<Dim>& o) {
   f.answer("end", o.end, "", "how the slide ended: left_surface, stopped, t_end, energy_drift or interrupted");
   f.field("time_reached", o.run.time, "time", "simulated time at the end");
   f.field("first_contact_time", o.first_contact_time, "time", "time of the first reflection (-1: none)");
+  f.field("last_contact_time", o.last_contact_time, "time", "time of the last reflection (-1: none)");
   f.field("direction_of_travel", o.travel, "1", "u, the unit direction of travel");
   f.group("stability", o.step, "the time step and the stability limit it was checked against");
   f.optional("adaptive", o.adaptive, "the adaptive integrator's steps (dopri5, tsit5 only)");
   f.group("phases", o.phases, "the decelerating phase the fit covers, and a slow creep after it");
-  f.group("friction", o.friction, "the friction coefficient from the centre-of-mass velocity");
-  f.answer("mu_from_impulse", o.mu_from_impulse, "1",
-           "friction coefficient as tangential over normal impulse of the floor, -J.u / J_y");
+  f.group("friction", o.friction,
+          "the friction coefficient over the decelerating phase, from the centre-of-mass deceleration and from the "
+          "floor's impulse");
   f.field("contacts", o.contacts, "1", "reflections off the floor");
   f.field("contact_rule", o.contact_rule, "", "how a contact with the floor was resolved (mirror, time-of-impact, split-step)");
   f.field("contact_fallbacks", o.contact_fallbacks, "1", "contacts the rule handed to a simpler one (past its cap)");
