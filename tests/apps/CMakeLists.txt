@@ -152,8 +152,9 @@ springs_app_test(NAME ex3.rk4 APP ex3_micro ARGS --v0 7 --integrator rk4
   CHECKS "s['results']['stability']['integrator'] == 'rk4'" "s['results']['end'] == 'left_surface'"
          "0.05 < s['results']['friction']['mu'] < 0.4")
 # kd = 0 on 200 circles: the object creeps at ~0.8 after the deceleration; the fit leaves it out.
-springs_app_test(NAME ex3.long_surface_creep APP ex3_micro ARGS --v0 7 --circles 200
-  CHECKS "s['results']['phases']['creeping']" "s['results']['phases']['creep_duration'] > 5"
+# (One floor, --seeds 1: it has no error of its own, so the run is untrusted, exit 3.)
+springs_app_test(NAME ex3.long_surface_creep APP ex3_micro ARGS --v0 7 --circles 200 --seeds 1 EXPECT_CODE 3
+  CHECKS "s['status'] == 'untrusted'" "s['results']['phases']['creeping']" "s['results']['phases']['creep_duration'] > 5"
          "s['results']['friction']['t_end'] < s['results']['time_reached'] - 5"
          "0.3 < s['results']['phases']['creep_mean_speed'] < 1.5")
 springs_app_test(NAME ex3.direction_180_positions APP ex3_micro ARGS --v0 7 --direction 180 --layout positions

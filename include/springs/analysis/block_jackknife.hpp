@@ -26,8 +26,11 @@ namespace springs::analysis {
 /// an oscillating correlation (a vibration) makes the signed sum small while neighbouring
 /// samples stay correlated, and the blocks must outlast the oscillation. A series longer than
 /// max_points is thinned to every k-th sample first (cost O(max_points W)) and the result scaled
-/// by k, which overestimates a length below k: blocks come out longer, never shorter.
-inline double correlation_length(const double* x, std::size_t n, std::size_t max_points = 1 << 16) {
+/// by k, which overestimates a length below k: blocks come out longer, never shorter. The window
+/// search stops once the sum passes 1/50 of the series (a random walk's never converges): fewer
+/// than five blocks of ten lengths is no error estimate either way, and the result is then a
+/// lower bound.
+inline double correlation_length(const double* x, std::size_t n, std::size_t max_points = 1 << 14) {
   if (n < 4) return 0.5;
   const std::size_t k = std::max<std::size_t>(1, (n + max_points - 1) / max_points);
   std::vector<double> y;
@@ -43,11 +46,12 @@ inline double correlation_length(const double* x, std::size_t n, std::size_t max
   if (!(c0 > 0.0)) return 0.5 * static_cast<double>(k);
   constexpr double c = 5.0;
   double tau = 0.5;
+  const double hopeless = static_cast<double>(m) / 50.0;
   for (std::size_t w = 1; w < m / 2; ++w) {
     double cw = 0.0;
     for (std::size_t i = 0; i + w < m; ++i) cw += y[i] * y[i + w];
     tau += std::abs(cw / c0);
-    if (static_cast<double>(w) >= c * tau) break;
+    if (static_cast<double>(w) >= c * tau || tau > hopeless) break;
   }
   return tau * static_cast<double>(k);
 }
