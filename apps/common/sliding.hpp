@@ -250,6 +250,19 @@ experiments::SlideOutcome<Dim> slide_into(Run& run, const std::string& csv_name,
   return o;
 }
 
+/// mu over many floors in one line: the value with its error and 95 % interval, -a/g and the
+/// normal force it implies, how many floors were trusted alone, and the verdict; or that there is
+/// no answer, and why.
+inline std::string floors_summary(const analysis::FrictionOverFloors& f) {
+  if (f.measured < 2) return "mu over " + std::to_string(f.runs) + " floors: no answer: " + f.verdict;
+  const analysis::Estimate m = f.headline();
+  return "mu over " + std::to_string(f.measured) + " floors: " + io::format_number(m.value, 4) + " +- " +
+         io::format_number(m.error, 2) + " (95 % interval [" + io::format_number(m.low_95(), 4) + ", " +
+         io::format_number(m.high_95(), 4) + "]); -a/g " + io::format_number(f.deceleration.value, 4) + " (F_n = " +
+         io::format_number(f.normal_force_ratio(), 3) + " M g); " + std::to_string(f.trusted_runs) +
+         " trusted alone; " + f.verdict;
+}
+
 /// mu of the slide `first` over the floors --seeds asks for (experiments::run_slide_ensemble),
 /// after the run itself. When more than one floor ran: the ensemble's block (results.floors, or
 /// results.<part>_floors for a part of a run) and OUT/floors.csv (<part>_floors.csv; one row per
@@ -270,17 +283,7 @@ void slide_floors(Run& run, const scenes::SlidingObjectDefinition& d, const expe
     for (const auto& x : e.runs) {
       if (x.finished) io::write_row(csv, x);
     }
-    const analysis::Estimate m = e.friction.headline();
-    std::cout << (part.empty() ? "" : "(" + part + ") ") << "mu over " << e.floors << " floors: ";
-    if (e.friction.measured < 2) {
-      std::cout << "no answer: " << e.friction.verdict << "\n";
-    } else {
-      std::cout << io::format_number(m.value, 4) << " +- " << io::format_number(m.error, 2)
-              << " (95 % interval [" << io::format_number(m.low_95(), 4) << ", " << io::format_number(m.high_95(), 4)
-              << "]); -a/g " << io::format_number(e.friction.deceleration.value, 4) << " (F_n = "
-              << io::format_number(e.friction.normal_force_ratio(), 3) << " M g); " << e.friction.trusted_runs << " of "
-              << e.friction.measured << " floors trusted alone; " << e.friction.verdict << "\n";
-    }
+    std::cout << (part.empty() ? "" : "(" + part + ") ") << floors_summary(e.friction) << "\n";
   }
   if (e.partial) run.set_status(RunStatus::interrupted);
   if (!e.trusted()) {
@@ -307,13 +310,10 @@ int slide_sweep(Run& run, const scenes::SlidingObjectDefinition& d, const experi
   run.results(r);
   std::string untrusted;
   for (const auto& g : r.groups) {
-    const auto& m = g.friction;
-    std::cout << "v0 = " << io::format_number(g.v0) << ": mu = " << io::format_number(m.headline().value, 4)
-              << " +- " << io::format_number(m.headline().error, 2) << " over " << m.measured
-              << " floors (" << m.trusted_runs << " trusted alone; mean of those "
-              << (m.trusted_runs > 0 ? io::format_number(m.trusted_only.value, 4) : std::string("none")) << "): "
-              << m.verdict << "\n";
-    if (!m.trusted) untrusted += (untrusted.empty() ? "" : "; ") + ("v0 = " + io::format_number(g.v0) + ": " + m.verdict);
+    std::cout << "v0 = " << io::format_number(g.v0) << ": " << floors_summary(g.friction) << "\n";
+    if (!g.friction.trusted) {
+      untrusted += (untrusted.empty() ? "" : "; ") + ("v0 = " + io::format_number(g.v0) + ": " + g.friction.verdict);
+    }
   }
   run.set_status(r.partial ? RunStatus::interrupted : RunStatus::completed);
   if (!untrusted.empty()) run.distrust("mu not trusted at " + untrusted + " (more floors: --surfaces N)");
