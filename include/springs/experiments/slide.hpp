@@ -146,9 +146,10 @@ struct NoSlideObserver {
 /// writes a CSV row (the columns of describe(SlideSample)) every sample_every steps of dt and at
 /// the end when `csv` is given; calls on_step(t, model) at every dt (frames). Samples v_slide and
 /// the floor's cumulative impulse (J.u, J_y) at every dt for the phase split and the two friction
-/// estimators (buffers reserved up front, so the loop does not allocate). Keeps the energy books (EnergyLedger) at every dt: without damping E(t) - E(0);
-/// with kd > 0 also the damping's power dissipation_rate (Eq. 5's kd (r^ . dv)^2 per spring, at
-/// the synchronised velocities), integrated by the trapezoid rule over dt.
+/// estimators (buffers reserved up front, so the loop does not allocate). Keeps the energy books
+/// (EnergyLedger) at every dt: without damping E(t) - E(0); with kd > 0 also the damping's power
+/// dissipation_rate (Eq. 5's kd (r^ . dv)^2 per spring, at the synchronised velocities),
+/// integrated by the trapezoid rule over dt.
 /// Throws SimulationError if the state stops being finite.
 template <int Dim, class Floor, class OnStep = NoSlideObserver>
 SlideOutcome<Dim> run_slide(const scenes::SlidingObjectDefinition& d, const SlideSettings& s, const TimeStepPlan& plan,
@@ -189,10 +190,8 @@ SlideOutcome<Dim> run_slide(const scenes::SlidingObjectDefinition& d, const Slid
   SlideSample<Dim> sample;
   long contacts_seen = 0;
   // The samples just before the first and the last contact: the decelerating phase runs from
-  // one to the other, so that it starts and ends just before a kick from the floor (the object
-  // hops from circle to circle): it holds every kick but the last, once each, and a
-  // least-squares slope over it is not biased by where the kicks fall (from just after one
-  // kick to just after another, it would be, by about one kick in the dozen of a slide).
+  // one to the other, so that it holds the first kick from the floor and leaves out the flight
+  // off the floor's end after the last one (no force on the object then but gravity).
   double previous_t = 0.0, before_first_contact = 0.0, before_last_contact = 0.0;
   const auto observe = [&](long step, double t, const Matrix<Dim>& v) {
     on_step(t, model);
