@@ -11,7 +11,7 @@
 #include <springs/particle_system.hpp>
 #include <springs/spring_list.hpp>
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/Core>
 
 #include <algorithm>
 #include <cmath>
@@ -110,12 +110,73 @@ struct ModeForce {
   void add_energy(const ParticleSystem<Dim>&, Energies&) const {}
 };
 
-/// Spectral radius of one step of the integrator `I` on the mode at time step dt. Every
-/// integrator's state between steps is (x, v, f) and its step is linear in it for a linear
-/// force, so stepping the three unit states of one particle gives the 3 x 3 amplification
-/// matrix of the integrator's own code, not of a transcription of it.
+/// det(x I - A) of a 3 x 3 matrix, from the entries of x I - A: near an eigenvalue they are
+/// small, so the residual is accurate where the expanded polynomial's coefficients are not.
+inline double characteristic_value(const Eigen::Matrix3d& a, double x) {
+  const Eigen::Matrix3d m = x * Eigen::Matrix3d::Identity() - a;
+  return m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1)) - m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0)) +
+         m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
+}
+
+/// A real eigenvalue estimate x of `a` refined by Newton steps on det(x I - A), whose derivative
+/// is the sum of the principal 2 x 2 minors of x I - A; kept only while the residual falls.
+inline double polish_real_eigenvalue(const Eigen::Matrix3d& a, double x) {
+  double r = std::abs(characteristic_value(a, x));
+  for (int it = 0; it < 4 && r > 0.0; ++it) {
+    const Eigen::Matrix3d m = x * Eigen::Matrix3d::Identity() - a;
+    const double dp = m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0) + m(0, 0) * m(2, 2) - m(0, 2) * m(2, 0) +
+                      m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1);
+    if (dp == 0.0) break;
+    const double y = x - characteristic_value(a, x) / dp;
+    const double ry = std::abs(characteristic_value(a, y));
+    if (!(ry < r)) break;
+    x = y;
+    r = ry;
+  }
+  return x;
+}
+
+/// Spectral radius max |lambda_i| of a real 3 x 3 matrix from its characteristic polynomial
+/// lambda^3 + a2 lambda^2 + a1 lambda + a0 (a2 = -tr A, a1 = the sum of the principal 2 x 2
+/// minors, a0 = -det A): a real root r by bisection on the Cauchy bound |lambda| <= 1 + max|a_i|
+/// (a real cubic has one), then the quotient lambda^2 + b1 lambda + b0 by synthetic division,
+/// whose complex pair has |lambda|^2 = b0; real roots are polished on det(lambda I - A) itself,
+/// so two close real eigenvalues (an overdamped mode at small dt: 1 and 1 - c dt) come out
+/// as accurate as a QR eigensolver's rather than eps / (their distance). A fraction of a QR
+/// eigensolver's compile time: this is compiled in every build that estimates a stable dt.
+inline double spectral_radius(const Eigen::Matrix3d& a) {
+  const double a2 = -a.trace();
+  const double a1 = a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0) + a(0, 0) * a(2, 2) - a(0, 2) * a(2, 0) +
+                    a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1);
+  const double a0 = -characteristic_value(a, 0.0) * -1.0;
+  const auto p = [&](double x) { return ((x + a2) * x + a1) * x + a0; };
+  double lo = -(1.0 + std::max({std::abs(a2), std::abs(a1), std::abs(a0)}));
+  double hi = -lo;  // p(lo) < 0 < p(hi)
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid == lo || mid == hi) break;
+    (p(mid) <= 0.0 ? lo : hi) = mid;
+  }
+  const double r = polish_real_eigenvalue(a, 0.5 * (lo + hi));
+  const double b1 = a2 + r, b0 = a1 + r * b1;
+  const double disc = b1 * b1 - 4.0 * b0;
+  double pair;
+  if (disc < 0.0) {
+    pair = std::sqrt(b0);
+  } else {
+    const double q = -0.5 * (b1 + std::copysign(std::sqrt(disc), b1));  // no cancellation
+    pair = std::abs(polish_real_eigenvalue(a, q));
+    if (q != 0.0) pair = std::max(pair, std::abs(polish_real_eigenvalue(a, b0 / q)));
+  }
+  return std::max(std::abs(r), pair);
+}
+
+/// The amplification matrix of one step of the integrator `I` on the mode at time step dt.
+/// Every integrator's state between steps is (x, v, f) and its step is linear in it for a
+/// linear force, so stepping the three unit states of one particle gives the 3 x 3 matrix of
+/// the integrator's own code, not of a transcription of it.
 template <class I>
-double mode_amplification(double omega, double c, double dt) {
+Eigen::Matrix3d amplification_matrix(double omega, double c, double dt) {
   Model<2, ForceSet<ModeForce>> model;
   model.system.resize(1, 1.0);
   model.forces.get<ModeForce>() = ModeForce{omega * omega, c};
@@ -133,7 +194,13 @@ double mode_amplification(double omega, double c, double dt) {
     integrator.step(model, dt);
     a.col(j) << s.x(0, 0), s.v(0, 0), s.f(0, 0);
   }
-  return Eigen::EigenSolver<Eigen::Matrix3d>(a, false).eigenvalues().cwiseAbs().maxCoeff();
+  return a;
+}
+
+/// Spectral radius of one step of the integrator `I` on the mode at time step dt.
+template <class I>
+double mode_amplification(double omega, double c, double dt) {
+  return spectral_radius(amplification_matrix<I>(omega, c, dt));
 }
 
 }  // namespace detail

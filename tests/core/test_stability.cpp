@@ -35,6 +35,32 @@ Model<2, ForceSet<SpringForce>> chain(int n, double ks, double m) {
 
 }  // namespace
 
+TEST_CASE("Spectral radius of a 3 x 3 matrix: known eigenvalues, close real pairs, complex pairs",
+          "[stability]") {
+  // S = I + N (N strictly upper triangular, S^-1 = I - N + N^2) hides the eigenvalues of a block
+  // matrix B in a full matrix S B S^-1 with entries of order one. The moduli are exact for B, so
+  // the error is the method's: a few eps for separated eigenvalues, hence 1e-13.
+  Eigen::Matrix3d n;
+  n << 0, 0.7, -1.3, 0, 0, 0.4, 0, 0, 0;
+  const Eigen::Matrix3d s = Eigen::Matrix3d::Identity() + n;
+  const Eigen::Matrix3d s_inv = Eigen::Matrix3d::Identity() - n + n * n;
+  const auto hidden = [&](const Eigen::Matrix3d& b) { return Eigen::Matrix3d(s * b * s_inv); };
+  Eigen::Matrix3d b;
+  b << 0.5, 0, 0, 0, -3.0, 0, 0, 0, 2.0;  // real, the largest negative
+  CHECK_THAT(detail::spectral_radius(hidden(b)), WithinRel(3.0, 1e-13));
+  const double a = 0.9, w = 0.6;          // complex pair 0.9 +- 0.6i, |lambda| = sqrt(1.17)
+  b << a, -w, 0, w, a, 0, 0, 0, 0.3;
+  CHECK_THAT(detail::spectral_radius(hidden(b)), WithinRel(std::sqrt(a * a + w * w), 1e-13));
+  const double phi = 0.01;                // a rotation: a pair on the unit circle, and zero
+  b << std::cos(phi), -std::sin(phi), 0, std::sin(phi), std::cos(phi), 0, 0, 0, 0;
+  CHECK_THAT(detail::spectral_radius(hidden(b)), WithinRel(1.0, 1e-13));
+  // An overdamped mode at a small step: eigenvalues 1 and 1 - 1e-4, whose polynomial roots alone
+  // would be off by eps / 1e-4 ~ 1e-12 (as much as the stability test's margin); the polish on
+  // det(lambda I - A) keeps them to a few eps.
+  b << 1.0, 1e-4, 0, 0, 1.0 - 1e-4, 0, 0.2, 0.1, 0;
+  CHECK(std::abs(detail::spectral_radius(hidden(b)) - 1.0) < 1e-14);
+}
+
 TEST_CASE("Stability estimate: two-body spring, omega = sqrt(2 ks/m), limits 2/omega and c/omega^2",
           "[stability]") {
   scenes::TwoBodyDefinition d;
