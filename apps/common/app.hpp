@@ -13,6 +13,7 @@
 #include <springs/time_step.hpp>
 #include <springs/version.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <exception>
@@ -21,6 +22,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <thread>
 
 namespace springs::app {
 
@@ -33,6 +35,11 @@ enum ExitCode : int { exit_ok = 0, exit_failure = 1, exit_usage = 2, exit_run_fa
 
 /// Thrown when a signal ended a run, to skip the work after it; run_main reports it.
 using springs::Interrupted;
+
+/// The worker threads of a sweep or an ensemble: --threads, or one per core for 0.
+inline unsigned sweep_threads(long threads_option) {
+  return threads_option > 0 ? static_cast<unsigned>(threads_option) : std::max(1U, std::thread::hardware_concurrency());
+}
 
 /// The name of a signal that ends runs, for messages.
 inline const char* interrupt_signal_name(int signal_number) {

@@ -24,7 +24,6 @@
 #include <iostream>
 #include <limits>
 #include <string>
-#include <thread>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -127,11 +126,6 @@ inline experiments::EnsemblePolicy ensemble_policy(const TimeStep& seeds) {
   policy.automatic = seeds.automatic;
   policy.floors = seeds.automatic ? 1 : static_cast<long>(seeds.value);
   return policy;
-}
-
-/// The worker threads of a sweep: --threads, or one per core for 0.
-inline unsigned sweep_threads(long threads_option) {
-  return threads_option > 0 ? static_cast<unsigned>(threads_option) : std::max(1U, std::thread::hardware_concurrency());
 }
 
 /// The memory of `at_once` slides side by side (a sweep's workers; 1 for a single run) and of

@@ -226,10 +226,6 @@ inline FrictionOverFloors friction_over_floors(const std::vector<const FrictionF
   }
   r.measured = static_cast<long>(a.size());
   r.trusted_runs = static_cast<long>(trusted.size());
-  const auto mean_estimate = [](const std::vector<double>& x) {
-    const MeanError m = mean_and_error(x);
-    return Estimate{m.mean, m.error, std::max(0L, static_cast<long>(x.size()) - 1)};
-  };
   if (r.trusted_runs > 0) r.trusted_only = mean_estimate(trusted);
   r.deceleration = mean_estimate(a);
   r.impulse = mean_estimate(b);
@@ -336,11 +332,6 @@ inline SlidingPhases split_sliding_phases(const std::vector<double>& t, const st
     line(0, n, p.deceleration_slope);
   }
   return p;
-}
-
-/// An estimate's 95 % interval as a field ([low, high]; empty without an error estimate).
-inline std::vector<double> interval_95(const Estimate& e) {
-  return e.dof > 0 ? std::vector<double>{e.low_95(), e.high_95()} : std::vector<double>{};
 }
 
 /// The friction estimate's field table (springs/io/describe.hpp).

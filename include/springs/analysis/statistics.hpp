@@ -145,6 +145,22 @@ struct Estimate {
   }
 };
 
+/// An estimate's 95 % interval as a field ([low, high]; empty without an error estimate).
+inline std::vector<double> interval_95(const Estimate& e) {
+  return e.dof > 0 ? std::vector<double>{e.low_95(), e.high_95()} : std::vector<double>{};
+}
+
+/// The mean of independent results (runs of independent seeds) as an estimate: the standard
+/// error from their spread, sd / sqrt(n), with n - 1 degrees of freedom (no error below two).
+inline Estimate mean_estimate(const std::vector<double>& x) {
+  const MeanError m = mean_and_error(x);
+  Estimate e;
+  e.value = m.mean;
+  e.error = m.error;
+  e.dof = x.size() >= 2 ? static_cast<long>(x.size()) - 1 : 0;
+  return e;
+}
+
 /// Two estimates a and b from the same data, with variances va, vb and covariance c, compared:
 /// their difference and its error sqrt(va + vb - 2c) (the covariance counts: estimates from the
 /// same samples are correlated, and ignoring it would misjudge the difference either way).
