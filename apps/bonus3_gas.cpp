@@ -11,6 +11,7 @@
 #include "common/run.hpp"
 
 #include <springs/experiments/gas.hpp>
+#include <springs/experiments/gas_ensemble.hpp>
 #include <springs/io/describe.hpp>
 
 #include <algorithm>
@@ -34,6 +35,8 @@ struct GasAppDefinition {
   GasLawSettings law;
   CompressionSettings compression;
   std::string sweep_speeds;              ///< comma-separated wall speeds for a sweep of part b [m/s]
+  long seeds = 1;                        ///< independent gases (seeds seed, seed+1, ...)
+  long threads = 0;                      ///< their worker threads; 0 = one per core
   double radius_scale = 4.0;             ///< spheres drawn this many times their radius in frames
   double max_memory = 0.0;  ///< --max-memory [GiB]
   std::string out = "out/bonus3_gas";
@@ -77,6 +80,11 @@ int main(int argc, char** argv) {
           {"maxwell", "text"});
     p.add_flag("exact-temperature", g.exact_temperature, "rescale the drawn velocities to the temperature T exactly");
     p.add_seed(g.seed);
+    p.add("seeds", d.seeds,
+          "independent gases (positions and velocities of seeds seed, seed+1, ...) the answers are measured "
+          "over, each running the same parts; 1 = this gas alone",
+          "gases", app::Range::closed(1, 4096));
+    p.add("threads", d.threads, "worker threads of the gases; 0 = one per core", "threads", app::Range::closed(0, 256));
     p.add("target-error", d.law.target_error, "(a) run until the wall pressure's relative standard error is this", "1",
           app::Range{1e-5, 0.5, false, false});
     p.add("block-crossings", d.law.block_crossings, "(a) block length for the error, in box-crossing times L_c/sqrt(kT/m)",
@@ -136,9 +144,12 @@ int main(int argc, char** argv) {
             " m/s here): raise the wall speed");
       }
     }
-    app::MemoryEstimate memory;  // one gas at a time: part (b) and its sweep build theirs after (a)'s is gone
-    memory.options = "--particles";
-    memory.add(static_cast<double>(g.particles), app::memory_cost::gas_particle, "molecules");
+    // One gas per worker: part (b) and its sweep build theirs after (a)'s is gone.
+    const long at_once = d.seeds > 1 ? std::min<long>(app::sweep_threads(d.threads), d.seeds) : 1;
+    app::MemoryEstimate memory;
+    memory.options = at_once > 1 ? "--particles/--threads" : "--particles";
+    memory.add(static_cast<double>(g.particles) * static_cast<double>(at_once), app::memory_cost::gas_particle,
+               "molecules");
     memory.bytes += app::memory_cost::frames(d.frames.enabled, d.frames.width, d.frames.height, d.frames.supersample);
     app::check_memory(memory, d.max_memory);
     std::cout << "N = " << g.particles << " molecules at T = " << g.temperature << " K, P = " << g.pressure
@@ -168,6 +179,20 @@ int main(int argc, char** argv) {
     const GasStudy r = run.guard([&] { return run_gas_study<3>(g, study, observers); });
     run.results(r);
     run.set_status(r.status);
+    if (d.seeds > 1 && r.status != RunStatus::interrupted) {
+      std::vector<GasRun> gases;
+      const GasEnsemble e = run_gas_ensemble<3>(g, study, r, d.seeds, app::sweep_threads(d.threads), gases);
+      run.part("gases", e, "the answers over the gases of seeds seed, seed+1, ... (--seeds)");
+      auto& csv = run.table<GasRunRow>("gases.csv", GasRunRow{nullptr, study.part_a, study.part_b});
+      for (const GasRun& x : gases) io::write_row(csv, GasRunRow{&x, study.part_a, study.part_b});
+      std::cout << e.answer;
+      if (e.partial) run.set_status(RunStatus::interrupted);
+      if (study.part_a && e.converged < 2) {
+        run.distrust("(a): " + std::to_string(e.converged) + " of " + std::to_string(e.finished) +
+                     " gases reached --target-error, too few for an error from their spread (raise --max-blocks "
+                     "or --target-error)");
+      }
+    }
     return run.finish(r.wall_seconds);
   });
 }

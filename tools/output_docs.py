@@ -35,7 +35,7 @@ RUNS = [
     ("ex4_macro", []),
     ("bonus1_slide3d", []),
     ("bonus2_marble", ["--t-end", "1"]),
-    ("bonus3_gas", ["--sweep-speeds", "100"]),
+    ("bonus3_gas", ["--sweep-speeds", "100", "--seeds", "2", "--threads", "1"]),
 ]
 
 

@@ -208,6 +208,7 @@ class Run {
       status_["status"] = "incomplete";
       status_["simulation_ended"] = ended;
       status_["missing_answers"] = missing_;
+      if (!untrusted_.empty()) status_["untrusted_reason"] = untrusted_;  // why, where the run knows
     } else if (untrusted) {  // ended as planned, every answer has a value, but the headline is not supported
       status_["status"] = "untrusted";
       status_["simulation_ended"] = ended;
@@ -224,7 +225,9 @@ class Run {
     std::cout << "status: " << status_["status"].get<std::string>() << "\n";
     if (incomplete) {
       std::cerr << app_ << ": incomplete: no value for " << missing_text
-                << " (the run ended as planned but could not measure it; the answer in words says what it saw)\n";
+                << (untrusted_.empty() ? " (the run ended as planned but could not measure it; the answer in words says what it saw)"
+                                       : " (" + untrusted_ + ")")
+                << "\n";
     }
     std::cout << "wrote";
     for (const auto& f : files_) std::cout << " " << (folder_ / f.name).string();

@@ -300,6 +300,19 @@ springs_app_test(NAME bonus3.part_b APP bonus3_gas ARGS --part b --wall-speed 10
 springs_app_test(NAME bonus3.scenario_b APP bonus3_gas ARGS --scenario ${S}/bonus3_b.toml --sweep-speeds 100 --wall-speed 30
   CHECKS "s['parameter_sources']['wall_speed'] == 'command line'" "s['parameter_sources']['volume_factor'] == 'scenario'"
          "s['results']['b']['ratio'] > 15")
+# --seeds: the answers over 4 independent gases, each with its row in gases.csv; the spread's
+# error of P V / (N k T) is of the order of one run's (~1e-4) and below the 0.002 the docs quote.
+springs_app_test(NAME bonus3.seeds APP bonus3_gas ARGS --seeds 4 --threads 2 --samples 5 WHOLE_ROWS gases.csv
+  CHECKS "s['status'] == 'completed'" "s['results']['gases']['gases'] == 4"
+         "s['results']['gases']['ratio_wall_to_ideal']['runs'] == 4"
+         "0 < s['results']['gases']['ratio_wall_to_ideal']['mean_error'] < 0.002"
+         "s['results']['gases']['temperature_ratio']['runs'] == 4"
+         "len(s['results']['gases']['temperature_ratio']['ci95']) == 2")
+# No gas reaches an unreachable --target-error: the summary says which answers are missing and why.
+springs_app_test(NAME bonus3.seeds_unconverged APP bonus3_gas ARGS --part a --seeds 3 --target-error 1e-5 --max-blocks 20
+  EXPECT_CODE 3 STDERR_REGEX "0 of 3 gases reached --target-error"
+  CHECKS "s['status'] == 'incomplete'" "s['results']['gases']['converged_runs'] == 0"
+         "s['results']['gases']['ratio_wall_to_ideal_all']['runs'] == 3" "'target-error' in s['untrusted_reason']")
 springs_app_test(NAME bonus3.text_velocities APP bonus3_gas ARGS --part a --velocities text --exact-temperature --max-blocks 20
   CHECKS "abs(s['results']['a']['temperature_K'] - 293) < 1e-9")
 springs_app_test(NAME bonus3.bad_radius APP bonus3_gas ARGS --radius -1 EXPECT_CODE 2

@@ -72,21 +72,33 @@ double mean_free_time(double density, double sigma, double temperature, double m
   return 1.0 / gamma;
 }
 
-/// T_final / T_0 along the reversible adiabat of a hard-sphere gas from centre volume v0 to v1:
-/// dE = -P dV with E = (Dim/2) N k T and P = N k T Z(eta) / V gives
-///   d ln T / d ln V = -(2/Dim) Z(eta(V)),
-/// integrated by Simpson's rule in ln V (Z = 1 gives the ideal T V^(2/Dim) = const).
-template <int Dim>
-double adiabat_temperature_ratio(long n, double radius, double v0, double v1, bool ideal = false) {
-  if (ideal) return std::pow(v0 / v1, 2.0 / Dim);
+/// T_final / T_0 along a reversible adiabat from centre volume v0 to v1 of a gas whose pressure
+/// is P = N k T z(V) / V: dE = -P dV with E = (Dim/2) N k T gives
+///   d ln T / d ln V = -(2/Dim) z(V),
+/// integrated by Simpson's rule in ln V (z = 1 gives the ideal T V^(2/Dim) = const).
+template <int Dim, class Compressibility>
+double adiabat_temperature_ratio_of(double v0, double v1, const Compressibility& z) {
   const int steps = 512;  // even; the integrand is smooth in ln V, Simpson's error ~ h^4
   const double a = std::log(v0), b = std::log(v1), h = (b - a) / steps;
   double sum = 0.0;
-  for (int k = 0; k <= steps; ++k) {
-    const double z = compressibility<Dim>(packing_fraction<Dim>(n, radius, std::exp(a + k * h)));
-    sum += (k == 0 || k == steps ? 1.0 : (k % 2 ? 4.0 : 2.0)) * z;
-  }
+  for (int k = 0; k <= steps; ++k) sum += (k == 0 || k == steps ? 1.0 : (k % 2 ? 4.0 : 2.0)) * z(std::exp(a + k * h));
   return std::exp(-(2.0 / Dim) * sum * h / 3.0);
+}
+
+/// The adiabat of bulk hard spheres, z = Carnahan-Starling's Z(eta(V)); `ideal`: z = 1.
+template <int Dim>
+double adiabat_temperature_ratio(long n, double radius, double v0, double v1, bool ideal = false) {
+  if (ideal) return std::pow(v0 / v1, 2.0 / Dim);
+  return adiabat_temperature_ratio_of<Dim>(
+      v0, v1, [&](double v) { return compressibility<Dim>(packing_fraction<Dim>(n, radius, v)); });
+}
+
+/// The adiabat of N hard spheres in a closed cube (z = finite_box_compressibility of its centre
+/// side V^(1/Dim)): the pressure the walls work against, so the one a slow compression follows.
+template <int Dim>
+double closed_box_adiabat_temperature_ratio(long n, double radius, double v0, double v1) {
+  return adiabat_temperature_ratio_of<Dim>(
+      v0, v1, [&](double v) { return finite_box_compressibility<Dim>(n, 2.0 * radius, std::pow(v, 1.0 / Dim)); });
 }
 
 /// Temperature from the kinetic energy, T = 2 E_k / (Dim N k) [K].

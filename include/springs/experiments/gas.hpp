@@ -230,6 +230,7 @@ struct CompressionResult {
   double ratio = 0.0;                          ///< T_final / T_0
   double ratio_adiabat_ideal = 0.0;            ///< (V_0/V_1)^(2/Dim) of the centre volumes (16 for 64x)
   double ratio_adiabat_hard_spheres = 0.0;     ///< Carnahan-Starling adiabat
+  double ratio_adiabat_closed_box = 0.0;       ///< the adiabat of hard spheres in this closed box
   double ratio_adiabat_box_volume = 0.0;       ///< the ideal adiabat with wall-to-wall volumes
   double wall_work = 0.0;                      ///< [J]
   double energy_balance_error = 0.0;           ///< |E_k(end) - E_k(0) - W| / E_k(end)
@@ -294,6 +295,7 @@ CompressionResult run_compression(const scenes::GasDefinition& g, const Compress
   const double v1 = std::pow(last.centre_side, Dim);
   r.ratio_adiabat_ideal = analysis::adiabat_temperature_ratio<Dim>(g.particles, g.radius, v0, v1, true);
   r.ratio_adiabat_hard_spheres = analysis::adiabat_temperature_ratio<Dim>(g.particles, g.radius, v0, v1);
+  r.ratio_adiabat_closed_box = analysis::closed_box_adiabat_temperature_ratio<Dim>(g.particles, g.radius, v0, v1);
   r.ratio_adiabat_box_volume = std::pow(r.box_side_initial / last.box_side, 2.0);
   r.wall_work = last.wall_work;
   r.energy_balance_error = std::abs(last.kinetic_energy - e0 - r.wall_work) / last.kinetic_energy;
@@ -305,7 +307,7 @@ CompressionResult run_compression(const scenes::GasDefinition& g, const Compress
     << "), side " << r.box_side_initial << " -> " << r.box_side_final << " m in " << r.duration << " s: T "
     << r.temperature_initial << " -> " << r.temperature_final << " K, a factor " << r.ratio
     << "; the adiabat T V^(2/3) = const gives " << r.ratio_adiabat_ideal << ", with hard spheres "
-    << r.ratio_adiabat_hard_spheres << ". The walls did " << r.wall_work
+    << r.ratio_adiabat_hard_spheres << ", in this closed box " << r.ratio_adiabat_closed_box << ". The walls did " << r.wall_work
     << " J of work on the molecules they hit, which is where the heat comes from.\n";
   r.answer = a.str();
   return r;
@@ -403,6 +405,7 @@ void describe(F& f, const WallSpeedRow& w) {
   f.field("T_final/T_0", c.ratio, "1", "temperature ratio of the compression");
   f.field("adiabat_ideal", c.ratio_adiabat_ideal, "1", "(V_0 / V_1)^(2/3), the ideal gas's adiabat");
   f.field("adiabat_hard_spheres", c.ratio_adiabat_hard_spheres, "1", "the Carnahan-Starling adiabat");
+  f.field("adiabat_closed_box", c.ratio_adiabat_closed_box, "1", "the adiabat of hard spheres in this closed box");
 }
 
 /// A row of part (a)'s time series, one per block.
@@ -475,6 +478,8 @@ void describe(F& f, const CompressionResult& c) {
   f.answer("ratio", c.ratio, "1", "T_final / T_0");
   f.answer("ratio_adiabat_ideal", c.ratio_adiabat_ideal, "1", "(V_0 / V_1)^(2/3), the ideal gas's adiabat");
   f.field("ratio_adiabat_hard_spheres", c.ratio_adiabat_hard_spheres, "1", "the Carnahan-Starling adiabat");
+  f.answer("ratio_adiabat_closed_box", c.ratio_adiabat_closed_box, "1",
+           "the adiabat of hard spheres in this closed box (the walls' cut of the pair term)");
   f.field("ratio_adiabat_wall_to_wall_volume", c.ratio_adiabat_box_volume, "1",
           "the ideal adiabat with wall-to-wall volumes");
   f.field("wall_work_J", c.wall_work, "J", "work the walls did");
