@@ -17,6 +17,7 @@ option(SPRINGS_INSTALL "Generate the install target" ${SPRINGS_TOP_LEVEL})
 option(SPRINGS_CHECK_HEADERS "With the tests, compile every public header on its own" ON)
 option(SPRINGS_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (needs clang; see .ci/run)" OFF)
 option(SPRINGS_FUZZ_REPLAYS "With the tests, replay the committed fuzz corpus as ctest tests" ON)
+option(SPRINGS_UNITY_TESTS "Compile the test files in batches (a unity build: much faster, same tests)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

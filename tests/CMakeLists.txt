@@ -27,6 +27,11 @@ endif()
 add_library(springs_test_main OBJECT main.cpp)
 target_link_libraries(springs_test_main PUBLIC Catch2::Catch2)
 add_executable(springs_tests ${springs_test_sources})
+# Compiled in batches of test files (a unity build): the files of a batch share one parse of Eigen
+# and Catch2 and one instantiation of the experiments and integrators they have in common, which
+# is most of a test file's compile time. A file's helpers live in its own named namespace where
+# another file has one of the same name.
+set_target_properties(springs_tests PROPERTIES UNITY_BUILD ${SPRINGS_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE 6)
 target_include_directories(springs_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # "support/..."
 target_link_libraries(springs_tests PRIVATE springs::springs springs_test_main)
 target_compile_options(springs_tests PRIVATE -Wall -Wextra)

@@ -48,7 +48,7 @@ TEST_CASE("blow-up cause: the step against the limit, and only what the scene ha
 
 namespace {
 /// A force that turns particle 1's force non-finite at its sixth call, below any stability limit.
-struct PoisonAt {
+struct PoisonSixthCall {
   long calls = 0;
   template <int Dim>
   void accumulate(const ParticleSystem<Dim>&, Matrix<Dim>& f) {
@@ -75,7 +75,7 @@ std::string blow_up_message(M& model) {
 }  // namespace
 
 TEST_CASE("blow-up cause: run() names springs only in a scene with springs", "[simulation][blow_up]") {
-  Model<2, ForceSet<PoisonAt>> bare;
+  Model<2, ForceSet<PoisonSixthCall>> bare;
   bare.system.resize(2);
   const std::string without = blow_up_message(bare);
   CHECK_THAT(without, Contains("non-finite state at step 6 (t = 0.06), particle 1") &&
@@ -84,7 +84,7 @@ TEST_CASE("blow-up cause: run() names springs only in a scene with springs", "[s
   CHECK_THAT(without, !Contains("spring") && !Contains("collision"));
 
   // The spring joins particles 0 and 2, so that particle 1's infinity stays out of its force.
-  Model<2, ForceSet<SpringForce, PoisonAt>> sprung;
+  Model<2, ForceSet<SpringForce, PoisonSixthCall>> sprung;
   sprung.system.resize(3);
   sprung.system.x(2, 0) = 1.0;
   sprung.forces.get<SpringForce>().springs = SpringList::build(3, {Spring{0, 2, 1.0, 1.0, 0.0}});
@@ -92,7 +92,7 @@ TEST_CASE("blow-up cause: run() names springs only in a scene with springs", "[s
 
   // A SpringForce without springs is a scene without springs (its list is built for the
   // system's 2 particles, as SpringForce::accumulate asserts).
-  Model<2, ForceSet<SpringForce, PoisonAt>> empty;
+  Model<2, ForceSet<SpringForce, PoisonSixthCall>> empty;
   empty.system.resize(2);
   empty.forces.get<SpringForce>().springs = SpringList::build(2, {});
   CHECK_THAT(blow_up_message(empty), !Contains("spring"));

@@ -1,4 +1,5 @@
 // The stability estimate against closed forms, and leap-frog's behaviour on either side of it.
+#include <springs/constants.hpp>
 #include <springs/energy_guard.hpp>
 #include <springs/forces/force_set.hpp>
 #include <springs/forces/spring_force.hpp>
@@ -16,8 +17,6 @@ using namespace springs;
 using Catch::Matchers::WithinRel;
 
 namespace {
-
-constexpr double pi = 3.14159265358979323846;
 
 /// A chain of n free particles of mass m between two fixed ends, springs ks at rest length:
 /// its highest longitudinal frequency is omega = 2 sqrt(ks/m) sin(n pi / (2 (n + 1))).

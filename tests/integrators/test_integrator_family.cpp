@@ -2,6 +2,7 @@
 // convergence orders (with and without damping), bounded energy of the symplectic methods over
 // 10^4 periods, RK4's slow energy decay, and each method's stability limit from stability.hpp
 // checked against a direct run just below and just above it.
+#include <springs/constants.hpp>
 #include <springs/forces/force_set.hpp>
 #include <springs/forces/spring_force.hpp>
 #include <springs/integrators/integrator.hpp>
@@ -27,8 +28,6 @@ using springs::testing::Oscillator;
 using springs::testing::peak_amplitude;
 
 namespace {
-
-constexpr double pi = 3.14159265358979323846;
 
 /// Least-squares change of a series over its length, relative to `scale`.
 double fitted_change(const std::vector<double>& y, double scale) {

@@ -1,5 +1,6 @@
 // Leap-frog and explicit Euler on systems with closed-form answers: the harmonic oscillator
 // (one spring on a fixed particle), conservation laws of free spring systems, time reversal.
+#include <springs/constants.hpp>
 #include <springs/forces/force_set.hpp>
 #include <springs/forces/spring_force.hpp>
 #include <springs/integrators/integrator.hpp>
@@ -25,7 +26,6 @@ namespace {
 template <int Dim>
 using SpringModel = Model<Dim, ForceSet<SpringForce>>;
 
-constexpr double pi = 3.14159265358979323846;
 
 }  // namespace
 

@@ -3,6 +3,7 @@
 // closed form, bounded energy over 10^4 periods, stability limits from the amplification
 // matrix against direct runs, the adaptive method's tolerance on the oscillator and on the
 // rotating spring's circular orbit, its deterministic step sequence and its contact handling.
+#include <springs/constants.hpp>
 #include <springs/forces/force_set.hpp>
 #include <springs/forces/spring_force.hpp>
 #include <springs/integrators/integrator.hpp>
@@ -32,8 +33,6 @@ using springs::testing::Oscillator;
 using springs::testing::peak_amplitude;
 
 namespace {
-
-constexpr double pi = 3.14159265358979323846;
 
 /// Runs the adaptive integrator on `model` with outputs every `out` to time T; returns the
 /// largest |observed - expected(t)| over all outputs.

@@ -5,12 +5,13 @@
 /// finite-box term), Enskog's collision rate and the adiabat. SI units: m, s, kg, J, K, Pa; V is
 /// a centre volume (scenes/gas_box.hpp).
 
+#include <springs/constants.hpp>
+
 #include <cmath>
 
 namespace springs::analysis {
 
 inline constexpr double boltzmann = 1.380649e-23;  ///< k [J/K] (exact in the 2019 SI)
-inline constexpr double pi = 3.14159265358979323846;
 
 /// Volume of one sphere in Dim dimensions (area of a disc in 2D) [m^Dim].
 template <int Dim>
