@@ -4,6 +4,7 @@
 ///   b) m = 1, g = 10, ks = 1000, kd = 50, L = 1, R = 0.75 L, v0 = 10, dt = 0.005 (at the
 ///      leap-frog stability limit of the damped springs: split into substeps, or refused);
 ///   c) dropped from a height with spin, so that it can tumble.
+///   --sweep: mu against v0 over many floors for part a and/or b.
 
 #include "common/app.hpp"
 #include "common/sliding.hpp"
@@ -53,17 +54,29 @@ int main(int argc, char** argv) {
     std::string out_dir = "out/ex4_macro";
     app::TimeStep seeds{0.0, true};
     long threads = 0;
+    bool sweep = false;
+    std::string sweep_speeds;  // empty: each part's own (sweep_defaults)
+    long surfaces = 100;
     app::Parameters p("ex4_macro",
                       "Exercise 4 (section 3.4): the ex3 object as a macroscopic body with damped springs.\n"
                       "Parts: a) kd = 5, dt = 0.01, v0 = 5;  b) m = 1, g = 10, ks = 1000, kd = 50, L = 1, "
                       "R = 0.75, v0 = 10, dt = 0.005;  c) kd = 5, dt = 0.01, v0 = 4, 60 circles, dropped from 3 "
                       "above the surface with spin 2/time. These part values replace the defaults shown below unless the "
                       "option is given. Parts a and b measure mu over more random floors until it is trusted (--seeds). "
-                      "Writes <part>.csv (the run of --seed), <part>_floors.csv and summary.json to --out.");
+                      "Writes <part>.csv (the run of --seed), <part>_floors.csv and summary.json to --out. --sweep: mu "
+                      "for several v0 over many floors, for part a, b or both (<part>_sweep.csv).");
     p.add("part", part, "which part to run", {"a", "b", "c", "all"});
     app::add_slide_options(p, base, base_settings, base_text);
     app::add_floors_option(p, seeds);
-    p.add("threads", threads, "worker threads of the floors; 0 = one per core", "threads", app::Range::closed(0, 256));
+    p.add_flag("sweep", sweep, "sweep v0 over --surfaces random floors for parts a and b instead of single runs");
+    p.add_optional_text("sweep-v0", sweep_speeds,
+                        "comma-separated initial speeds of the sweep [length/time]; default 3,5,7 for part a and "
+                        "5,10,15 for part b",
+                        [](const std::string& text) { app::number_list(text, {0.0, 1000.0, true, false}, 2); });
+    p.add("surfaces", surfaces, "random floors (seeds seed, seed+1, ...) per speed in the sweep", "surfaces",
+          app::Range::closed(2, 1e6));
+    p.add("threads", threads, "worker threads of the floors and of the sweep; 0 = one per core", "threads",
+          app::Range::closed(0, 256));
     p.add_text("out", out_dir, "output folder");
     app::FrameOptions frames;
     frames.speed = 0.5;
@@ -71,8 +84,17 @@ int main(int argc, char** argv) {
     if (!p.parse(argc, argv)) return app::exit_ok;
     app::validate_frame_options(frames);
 
-    const std::vector<std::string> parts = part == "all" ? std::vector<std::string>{"a", "b", "c"}
-                                                         : std::vector<std::string>{part};
+    if (sweep && frames.enabled) throw app::UsageError("option --frames: not available with --sweep (frames are of a single run)");
+    if (sweep && part == "c") {
+      throw app::UsageError("option --sweep: part c asks whether the object tumbles, not for mu (allowed: --part a, b or all)");
+    }
+    const std::vector<std::string> parts =
+        part == "all" ? (sweep ? std::vector<std::string>{"a", "b"} : std::vector<std::string>{"a", "b", "c"})
+                      : std::vector<std::string>{part};
+    const auto sweep_for = [&](const std::string& name) {
+      return app::parse_number_list(sweep_speeds.empty() ? (name == "a" ? "3,5,7" : "5,10,15") : sweep_speeds, "sweep-v0",
+                                    {0.0, 1000.0, true, false}, 2);
+    };
     // Every part's definition is made and checked (range, floor, stability) before any output.
     std::vector<scenes::SlidingObjectDefinition> defs;
     std::vector<experiments::SlideSettings> settings;
@@ -92,9 +114,9 @@ int main(int argc, char** argv) {
       }
       app::apply_slide_options(text, d, s);
       const bool floors = name != "c";  // part c asks whether the object tumbles, not for mu
-      const long at_once = floors ? std::min<long>(app::sweep_threads(threads), policy.automatic ? policy.max_floors
-                                                                                                  : policy.floors)
-                                  : 1;
+      const long runs = sweep ? static_cast<long>(sweep_for(name).size()) * surfaces
+                              : (policy.automatic ? policy.max_floors : policy.floors);
+      const long at_once = floors ? std::min<long>(app::sweep_threads(threads), runs) : 1;
       plans.push_back(app::plan_slide<2, CircleSurface>(d, s, text, at_once, &frames));
       if (parts.size() == 1) {  // summary.json: the dt and start x used
         base_text.dt = text.dt;
@@ -105,7 +127,12 @@ int main(int argc, char** argv) {
     }
 
     app::Run run("ex4_macro", p, out_dir);
-    for (std::size_t k = 0; k < parts.size(); ++k) {
+    for (std::size_t k = 0; k < parts.size() && sweep; ++k) {
+      app::slide_sweep_into<2, CircleSurface>(run, defs[k], settings[k], plans[k], sweep_for(parts[k]), surfaces, threads,
+                                              parts[k]);
+      if (interrupt_requested()) break;
+    }
+    for (std::size_t k = 0; k < parts.size() && !sweep; ++k) {
       std::cout << "(" << parts[k] << ")\n";
       auto* recorder =
           run.frames(frames.enabled ? std::make_unique<app::FrameRecorder>(frames, run.folder() / ("frames_" + parts[k]),

@@ -33,6 +33,7 @@ RUNS = [
     ("ex3_micro", []),
     ("ex3_micro", ["--sweep", "--surfaces", "2", "--sweep-v0", "3,5", "--threads", "1"]),
     ("ex4_macro", []),
+    ("ex4_macro", ["--sweep", "--surfaces", "2", "--sweep-v0", "3,5", "--threads", "1"]),
     ("bonus1_slide3d", []),
     ("bonus2_marble", ["--t-end", "1"]),
     ("bonus3_gas", ["--sweep-speeds", "100", "--seeds", "2", "--threads", "1"]),

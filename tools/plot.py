@@ -509,26 +509,33 @@ def draw_slide(figs, table, result, settings, stem, title):
                       "%s: $v_{x,\\mathrm{cm}}$ and friction fit\n%s" % (title, label))
 
 
+def plot_mu_sweep(figs, table, results, stem, title, one):
+    """A sweep's mu against v0: each floor's run (`one` names it), the mean per speed with its
+    standard error, and the fitted slope where the sweep has one."""
+    fig, ax = plt.subplots()
+    ax.plot(table["v0"], table["mu"], "o", color="tab:blue", alpha=0.4, ms=4, label=one)
+    by = [e for e in results.get("by_v0", []) if e.get("mu") is not None]  # a partial sweep may miss speeds
+    if by:
+        ax.errorbar([e["v0"] for e in by], [e["mu"] for e in by], yerr=[e["mu_error"] for e in by],
+                    fmt="s", color="black", capsize=4, label="mean $\\pm$ its standard error")
+    vd = results.get("velocity_dependence", {})
+    if vd.get("slope_dmu_dv0") is not None:
+        ax.plot([], [], " ", label="d$\\mu$/d$v_0$ = %s, 95 %% CI [%s, %s]" % (
+            fmt(vd["slope_dmu_dv0"], 2), fmt(vd["ci95"][0], 2), fmt(vd["ci95"][1], 2)))
+    ax.set_xlabel(axis_label(table, "v0", "initial velocity $v_0$"))
+    ax.set_ylabel(axis_label(table, "mu", "friction coefficient $\\mu$"))
+    ax.set_ylim(0, None)
+    ax.set_title(title)
+    ax.legend(loc="best", fontsize=8)
+    figs.save(fig, stem)
+
+
 def draw_ex3(figs, summary):
     results = summary.get("results", {})
     if results.get("mode") == "sweep" or "by_v0" in results:
         table = need(figs.out_dir, ["sweep.csv"])["sweep.csv"]
-        fig, ax = plt.subplots()
-        ax.plot(table["v0"], table["mu"], "o", color="tab:blue", alpha=0.4, ms=4, label="one surface (seed)")
-        by = [e for e in results.get("by_v0", []) if e.get("mu") is not None]  # a partial sweep may miss speeds
-        if by:
-            ax.errorbar([e["v0"] for e in by], [e["mu"] for e in by], yerr=[e["mu_error"] for e in by],
-                        fmt="s", color="black", capsize=4, label="mean $\\pm$ its standard error")
-        vd = results.get("velocity_dependence", {})
-        if vd.get("slope_dmu_dv0") is not None:
-            ax.plot([], [], " ", label="d$\\mu$/d$v_0$ = %s, 95 %% CI [%s, %s]" % (
-                fmt(vd["slope_dmu_dv0"], 2), fmt(vd["ci95"][0], 2), fmt(vd["ci95"][1], 2)))
-        ax.set_xlabel(axis_label(table, "v0", "initial velocity $v_0$"))
-        ax.set_ylabel(axis_label(table, "mu", "friction coefficient $\\mu$"))
-        ax.set_ylim(0, None)
-        ax.set_title("Exercise 3: friction coefficient against initial velocity")
-        ax.legend(loc="best", fontsize=8)
-        figs.save(fig, "ex3_mu_vs_v0")
+        plot_mu_sweep(figs, table, results, "ex3_mu_vs_v0", "Exercise 3: friction coefficient against initial velocity",
+                      "one surface (seed)")
         return
     table = need(figs.out_dir, ["ex3.csv"])["ex3.csv"]
     settings = slide_settings(summary, results)
@@ -540,11 +547,16 @@ def draw_ex4(figs, summary):
     parts = [k for k in "abc" if k in results]
     if not parts:
         raise PlotError("%s/summary.json has no results for parts a-c" % figs.out_dir)
-    names = {k: "%s.csv" % k for k in parts}
-    tables = need(figs.out_dir, list(names.values()))
     what = {"a": "damped", "b": "stiff", "c": "dropped and spinning"}
     for k in parts:
-        draw_slide(figs, tables[names[k]], results[k], slide_settings(summary, results[k]), "ex4_%s" % k,
+        if results[k].get("mode") == "sweep":  # --sweep: mu against v0 over the floors
+            table = need(figs.out_dir, ["%s_sweep.csv" % k])["%s_sweep.csv" % k]
+            plot_mu_sweep(figs, table, results[k], "ex4_%s_mu_vs_v0" % k,
+                          "Exercise 4 %s), %s: friction coefficient against initial velocity" % (k, what[k]),
+                          "one floor (seed)")
+            continue
+        table = need(figs.out_dir, ["%s.csv" % k])["%s.csv" % k]
+        draw_slide(figs, table, results[k], slide_settings(summary, results[k]), "ex4_%s" % k,
                    "Exercise 4 %s), macroscopic, %s" % (k, what[k]))
 
 
@@ -699,17 +711,8 @@ def draw_bonus1(figs, summary):
     floor = summary.get("parameters", {}).get("floor", "spheres")
     if results.get("mode") == "sweep":
         table = need(figs.out_dir, ["sweep.csv"])["sweep.csv"]
-        fig, ax = plt.subplots()
-        ax.plot(table["v0"], table["mu"], "o", color="tab:blue", alpha=0.4, ms=4, label="one floor (seed)")
-        by = [e for e in results.get("by_v0", []) if e.get("mu") is not None]  # a partial sweep may miss speeds
-        ax.errorbar([e["v0"] for e in by], [e["mu"] for e in by], yerr=[e["mu_error"] for e in by],
-                    fmt="s", color="black", capsize=4, label="mean $\\pm$ its standard error")
-        ax.set_xlabel(axis_label(table, "v0", "initial velocity $v_0$"))
-        ax.set_ylabel(axis_label(table, "mu", "friction coefficient $\\mu$"))
-        ax.set_ylim(0, None)
-        ax.set_title("Bonus exercise 1: friction coefficient of the 3D object on %s" % floor)
-        ax.legend(loc="best", fontsize=8)
-        figs.save(fig, "bonus1_mu_sweep")
+        plot_mu_sweep(figs, table, results, "bonus1_mu_sweep",
+                      "Bonus exercise 1: friction coefficient of the 3D object on %s" % floor, "one floor (seed)")
         return
     table = need(figs.out_dir, ["slide3d.csv"])["slide3d.csv"]
     draw_slide(figs, table, results, slide_settings(summary, results), "bonus1",

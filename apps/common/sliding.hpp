@@ -286,31 +286,47 @@ void slide_floors(Run& run, const scenes::SlidingObjectDefinition& d, const expe
   }
 }
 
-/// Runs the sweep (experiments::run_slide_sweep) and ends the run: OUT/sweep.csv (finished runs
-/// only), the summary, the answer. An interrupted sweep is marked so, reports what finished and
-/// draws a conclusion only where every speed kept at least two runs.
+/// Runs the sweep (experiments::run_slide_sweep) of the run, or of its part `part`: OUT/sweep.csv
+/// (<part>_sweep.csv; finished runs only), results (results.<part>), one line per speed. An
+/// interrupted sweep is marked so and reports what finished; a speed whose mu is not trusted
+/// distrusts the run (status "untrusted", exit 3), naming the speed and why.
 template <int Dim, class Floor>
-int slide_sweep(Run& run, const scenes::SlidingObjectDefinition& d, const experiments::SlideSettings& s,
-                const TimeStepPlan& plan, const std::vector<double>& speeds, long surfaces, long threads_option) {
+void slide_sweep_into(Run& run, const scenes::SlidingObjectDefinition& d, const experiments::SlideSettings& s,
+                      const TimeStepPlan& plan, const std::vector<double>& speeds, long surfaces, long threads_option,
+                      const std::string& part = "") {
   const unsigned threads = sweep_threads(threads_option);
-  std::cout << time_step_report(plan) << "\n";
+  const std::string label = part.empty() ? "" : "(" + part + ") ";
+  std::cout << label << time_step_report(plan) << "\n";
   experiments::SlideSettings each = s;
   each.stop_on_drift = false;  // every run of the sweep goes to its end, as a single run with --allow-drift
   const auto r = experiments::run_slide_sweep<Dim, Floor>(d, each, plan, speeds, surfaces, threads);
-  io::CsvWriter& csv = run.table<experiments::SweepRun<Dim>>("sweep.csv");
+  io::CsvWriter& csv = run.table<experiments::SweepRun<Dim>>(part.empty() ? "sweep.csv" : part + "_sweep.csv");
   for (const auto& x : r.runs) {
     if (x.finished) io::write_row(csv, x);
   }
-  run.results(r);
+  if (part.empty()) {
+    run.results(r);
+  } else {
+    run.part(part, r, "part " + part + ": mu against v0 over the floors (--sweep)");
+  }
   std::string untrusted;
   for (const auto& g : r.groups) {
-    std::cout << "v0 = " << io::format_number(g.v0) << ": " << floors_summary(g.friction) << "\n";
+    std::cout << label << "v0 = " << io::format_number(g.v0) << ": " << floors_summary(g.friction) << "\n";
     if (!g.friction.trusted) {
       untrusted += (untrusted.empty() ? "" : "; ") + ("v0 = " + io::format_number(g.v0) + ": " + g.friction.verdict);
     }
   }
-  run.set_status(r.partial ? RunStatus::interrupted : RunStatus::completed);
-  if (!untrusted.empty()) run.distrust("mu not trusted at " + untrusted + " (more floors: --surfaces N)");
+  if (r.partial) run.set_status(RunStatus::interrupted);
+  if (!untrusted.empty()) {
+    run.distrust((part.empty() ? "" : part + ": ") + "mu not trusted at " + untrusted + " (more floors: --surfaces N)");
+  }
+}
+
+/// The sweep as the whole run (slide_sweep_into), ended: the summary, the answer, the exit code.
+template <int Dim, class Floor>
+int slide_sweep(Run& run, const scenes::SlidingObjectDefinition& d, const experiments::SlideSettings& s,
+                const TimeStepPlan& plan, const std::vector<double>& speeds, long surfaces, long threads_option) {
+  slide_sweep_into<Dim, Floor>(run, d, s, plan, speeds, surfaces, threads_option);
   return run.finish();
 }
 

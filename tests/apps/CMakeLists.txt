@@ -201,6 +201,15 @@ springs_app_test(NAME ex3.bad_drift_tolerance APP ex3_micro ARGS --drift-toleran
   STDERR_REGEX "option --drift-tolerance: value 0 is not allowed .allowed: .0, 1..\n" NO_OUTPUT)
 
 # ---- ex4 ------------------------------------------------------------------------------------------
+# --sweep: parts a and b, each over its speeds and floors (a_sweep.csv, b_sweep.csv); 4 floors per
+# speed are too few for a trusted mu (exit 3, files whole); part c has no mu to sweep.
+springs_app_test(NAME ex4.sweep APP ex4_macro ARGS --sweep --surfaces 4 --sweep-v0 3,5 --threads 2 EXPECT_CODE 3
+  WHOLE_ROWS b_sweep.csv
+  CHECKS "s['status'] == 'untrusted'" "len(s['results']['a']['by_v0']) == 2" "len(s['results']['b']['by_v0']) == 2"
+         "s['results']['a']['by_v0'][1]['finished_runs'] == 4" "s['results']['b']['planned_runs'] == 8"
+         "'c' not in s['results']")
+springs_app_test(NAME ex4.sweep_part_c_refused APP ex4_macro ARGS --sweep --part c EXPECT_CODE 2
+  STDERR_REGEX "option --sweep: part c asks whether the object tumbles" NO_OUTPUT)
 springs_app_test(NAME ex4.part_a APP ex4_macro ARGS --scenario ${S}/ex4a_damped.toml
   CHECKS "s['results']['a']['settings']['kd'] == 5" "s['results']['a']['settings']['dt'] == 0.01"
          "s['results']['a']['stability']['substeps'] == 1" "0.05 < s['results']['a']['friction']['mu'] < 0.4"

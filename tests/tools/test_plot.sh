@@ -82,6 +82,12 @@ run_app ex2 "$ex2" --t-end 3 --sweep-periods 5 --decay-dts 0.001,0.01 && draw ex
 run_app ex3 "$ex3" --v0 7 && draw ex3 && check_pngs "$work/ex3/plots" ex3_energy ex3_vx_cm
 run_app ex4 "$ex4" && draw ex4 &&
   check_pngs "$work/ex4/plots" ex4_a_energy ex4_a_vx_cm ex4_b_energy ex4_b_vx_cm ex4_c_energy ex4_c_vx_cm
+# ex4's sweep of parts a and b (3 floors per speed leave mu untrusted: exit 3, its files whole).
+if "$ex4" --out "$work/ex4_sweep" --sweep --surfaces 3 --sweep-v0 3,5 >"$work/ex4_sweep.log" 2>&1 || [[ $? -eq 3 ]]; then
+  draw ex4_sweep && check_pngs "$work/ex4_sweep/plots" ex4_a_mu_vs_v0 ex4_b_mu_vs_v0
+else
+  fail "$ex4 --sweep failed:"; cat "$work/ex4_sweep.log"
+fi
 
 # PDF output: one file per figure, starting with the PDF magic.
 if "$plot" "$work/ex3" --to "$work/ex3/pdf" --format pdf >/dev/null; then
