@@ -17,12 +17,13 @@ Exit codes: 0 written (or current); 1 stale (--check); 2 bad arguments or a run 
 """
 
 import argparse
-import difflib
 import json
 import os
 import subprocess
 import sys
 import tempfile
+
+import doc_section
 
 BEGIN, END = "<!-- outputs: begin -->", "<!-- outputs: end -->"
 
@@ -105,25 +106,8 @@ def main():
     a = parser.parse_args()
     with open(a.docs) as f:
         text = f.read()
-    if BEGIN not in text or END not in text:
-        sys.stderr.write("output_docs.py: %s has no %s ... %s section\n" % (a.docs, BEGIN, END))
-        return 2
-    head, rest = text.split(BEGIN, 1)
-    _, tail = rest.split(END, 1)
-    new = head + generate(a.build) + tail
-    if a.check:
-        if new != text:
-            sys.stderr.write("output_docs.py: %s is stale; run tools/output_docs.py %s\n" % (a.docs, a.build))
-            diff = difflib.unified_diff(text.splitlines(), new.splitlines(), "docs (as committed)", "docs (as generated)",
-                                        lineterm="", n=1)
-            sys.stderr.write("\n".join(list(diff)[:60]) + "\n")
-            return 1
-        print("%s is current" % a.docs)
-        return 0
-    with open(a.docs, "w") as f:
-        f.write(new)
-    print("wrote %s" % a.docs)
-    return 0
+    head, _, tail = doc_section.split(text, BEGIN, END, a.docs, "output_docs.py")
+    return doc_section.write_or_check(a.docs, text, head + generate(a.build) + tail, a.check, "output_docs.py", a.build)
 
 
 if __name__ == "__main__":

@@ -203,8 +203,11 @@ class AnswerPrinter {
       lines.push_back("  " + prefix_ + name + " = " + text(value) + unit_text(unit));
     }
   }
+  /// An error of exactly 0 is an estimate the data could not give (the field tables write 0
+  /// there, as their descriptions say): printed as such, never as "+- 0".
   void answer(const char* name, double value, double error, const char* unit, const char*) {
-    lines.push_back("  " + prefix_ + name + " = " + text(value) + " +- " + text(error) + unit_text(unit));
+    lines.push_back("  " + prefix_ + name + " = " + text(value) +
+                    (error == 0.0 ? std::string(" (no error estimate)") : " +- " + text(error)) + unit_text(unit));
   }
   template <class S>
   void group(const char* name, const S& sub, const char*) {

@@ -101,6 +101,9 @@ TEST_CASE("the answer lines are the answers only, with units and errors, and the
   CHECK(lines[0] == "  p.mu = 0.25 +- 0.01");
   CHECK(lines[1] == "  p.ok = yes");
   CHECK(lines[2] == "  p: it works");
+  demo::Result no_error;
+  no_error.mu_error = 0.0;  // the field tables' "no error estimate"
+  CHECK(app::answer_lines(no_error, "p.")[0] == "  p.mu = 0.25 (no error estimate)");
 }
 
 TEST_CASE("a slide's CSV header and rows come from its field table", "[results]") {

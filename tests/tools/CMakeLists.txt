@@ -52,3 +52,11 @@ endif()
 get_filename_component(springs_output_docs_py ${CMAKE_CURRENT_SOURCE_DIR}/../../tools/output_docs.py ABSOLUTE)
 add_test(NAME docs.outputs_current COMMAND ${Python3_EXECUTABLE} ${springs_output_docs_py} ${CMAKE_BINARY_DIR} --check)
 set_tests_properties(docs.outputs_current PROPERTIES TIMEOUT 300 LABELS docs)
+
+# ---- docs/answers.md: every number is what its command gives today; an edited number fails ----
+get_filename_component(springs_answers_py ${CMAKE_CURRENT_SOURCE_DIR}/../../tools/answers.py ABSOLUTE)
+add_test(NAME docs.answers_current COMMAND ${Python3_EXECUTABLE} ${springs_answers_py} ${CMAKE_BINARY_DIR} --check)
+add_test(NAME docs.answers_edited_fails
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/answers_edited.py ${springs_answers_py}
+                 ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/answers_edited.md)
+set_tests_properties(docs.answers_current docs.answers_edited_fails PROPERTIES TIMEOUT 300 LABELS docs)
