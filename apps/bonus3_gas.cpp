@@ -1,6 +1,7 @@
 /// bonus3_gas: bonus exercise 3 (section 3.8), a hard-sphere gas in a box, event-driven.
 ///   (a) PV = NkT (Eq. 35) with P = (dp/dt) / A (Eq. 36) measured on the walls; E_k over time.
 ///   (b) compression from 64 times the volume of (a) to it at a constant wall speed; T against the side.
+///   --seeds N: the answers over N independent gases (experiments/gas_ensemble.hpp).
 /// SI units throughout (m, s, kg, J, K, Pa), as the exercise asks.
 
 #include "common/app.hpp"

@@ -91,7 +91,7 @@ class Parameters {
         name, target, unit, range, allowed, "a number or auto",
         [allowed](const std::string& t) { return t == "auto" ? TimeStep{0.0, true} : TimeStep{parse_real(t, allowed), false}; },
         describe(help + "; auto = a safety fraction of the integrator's stability limit", unit,
-                 io::format_number(target.value), allowed),
+                 target.automatic ? "auto" : io::format_number(target.value), allowed),
         "NUMBER|auto");
   }
 
