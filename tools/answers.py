@@ -12,7 +12,7 @@ significant digits without an error); none is typed.
 
 --check   write nothing; exit 1 if the document differs from what the runs give now, printing
           the difference (a ctest runs this: the document cannot go stale, and an edited number
-          fails it). Rows marked slow keep their line as the document has it.
+          fails it). Every row's command is fast (seconds), so every row is checked.
 --only X  only exercise X's table (ex1, ex2, ..., bonus3); the others keep their lines.
 
 Exit codes: 0 written (or current); 1 stale (--check); 2 bad arguments or a run that failed.
@@ -41,52 +41,58 @@ EXERCISES = [
 ]
 
 # (exercise, answer, command, value path, error path or None, interval path or None,
-#  reference: None, (number, source) or ("field", path, source), slow)
+#  reference: None, (number, source) or ("field", path, source))
 # A path is a dotted path into summary.json's results; [k] indexes a list.
 ROWS = [
     ("ex1", "velocity variance per component, second half", ["ex1_random"], "velocity_variance_second_half",
-     None, None, ("field", "velocity_variance_stationary", "stationary discrete Ornstein-Uhlenbeck"), False),
+     None, None, ("field", "velocity_variance_stationary", "stationary discrete Ornstein-Uhlenbeck")),
     ("ex2", "(a) period", ["ex2_spring"], "a.period_numeric", None, None,
-     ("field", "a.period_analytic", "2 pi / sqrt(2 ks/m)"), False),
+     ("field", "a.period_analytic", "2 pi / sqrt(2 ks/m)")),
     ("ex2", "(b) energy variation per oscillation, leap-frog dt = 0.001", ["ex2_spring"],
-     "b.energy_variation_per_oscillation", None, None, None, False),
+     "b.energy_variation_per_oscillation", None, None, None),
     ("ex2", "(b) largest leap-frog dt with < 1 % energy variation", ["ex2_spring"],
-     "b.largest_dt_under_tolerance.leapfrog.largest_dt", None, None, None, False),
+     "b.largest_dt_under_tolerance.leapfrog.largest_dt", None, None, None),
     ("ex2", "(b) leap-frog stability limit", ["ex2_spring"], "b.leapfrog_stability_limit_dt", None, None,
-     (0.447214, "2/omega"), False),
+     (0.447214, "2/omega")),
     ("ex2", "(c) time to decay to 10 %, dt = 0.001", ["ex2_spring"], "c.by_dt[0].decay_time_numeric", None, None,
-     ("field", "c.decay_time_analytic", "ln(10) m / kd"), False),
+     ("field", "c.decay_time_analytic", "ln(10) m / kd")),
     ("ex2", "(d) angular momentum, relative variation", ["ex2_spring"], "d.angular_momentum_relative_variation",
-     None, None, (0.0, "conserved"), False),
+     None, None, (0.0, "conserved")),
     ("ex2", "(d) equilibrium length of the rotating spring", ["ex2_spring"], "d.equilibrium_length_numeric", None,
-     None, ("field", "d.equilibrium_length_analytic", "J^2/(mu l^3) = ks (l - L)"), False),
-    ("ex3", "mu, v0 = 3", ["ex3_micro", "--v0", "3"], "floors.mu", "floors.mu_error", "floors.mu_ci95", None, False),
-    ("ex3", "mu, v0 = 5", ["ex3_micro", "--v0", "5"], "floors.mu", "floors.mu_error", "floors.mu_ci95", None, False),
-    ("ex3", "mu, v0 = 7", ["ex3_micro", "--v0", "7"], "floors.mu", "floors.mu_error", "floors.mu_ci95", None, False),
+     None, ("field", "d.equilibrium_length_analytic", "J^2/(mu l^3) = ks (l - L)")),
+    ("ex3", "mu, v0 = 3", ["ex3_micro", "--v0", "3"], "floors.mu", "floors.mu_error", "floors.mu_ci95", None),
+    ("ex3", "mu, v0 = 5", ["ex3_micro", "--v0", "5"], "floors.mu", "floors.mu_error", "floors.mu_ci95", None),
+    ("ex3", "mu, v0 = 7", ["ex3_micro", "--v0", "7"], "floors.mu", "floors.mu_error", "floors.mu_ci95", None),
     ("ex3", "dmu/dv0 over v0 = 3, 5, 7, 100 floors each", ["ex3_micro", "--sweep"],
-     "velocity_dependence.slope_dmu_dv0", None, "velocity_dependence.ci95", (0.0, "no velocity dependence"), False),
-    ("ex4", "(a) mu, damped object (kd = 5), v0 = 5", ["ex4_macro"], "a_floors.mu", "a_floors.mu_error", "a_floors.mu_ci95", None, False),
+     "velocity_dependence.slope_dmu_dv0", None, "velocity_dependence.ci95", (0.0, "no velocity dependence")),
+    ("ex4", "(a) mu, damped object (kd = 5), v0 = 5", ["ex4_macro"], "a_floors.mu", "a_floors.mu_error", "a_floors.mu_ci95", None),
     ("ex4", "(b) mu, stiff object (ks = 1000, kd = 50), v0 = 10", ["ex4_macro"], "b_floors.mu", "b_floors.mu_error",
-     "b_floors.mu_ci95", None, False),
+     "b_floors.mu_ci95", None),
     ("ex4", "(a) dmu/dv0 over v0 = 3, 5, 7, 100 floors each", ["ex4_macro", "--sweep"],
-     "a.velocity_dependence.slope_dmu_dv0", None, "a.velocity_dependence.ci95", (0.0, "no velocity dependence"), False),
+     "a.velocity_dependence.slope_dmu_dv0", None, "a.velocity_dependence.ci95", (0.0, "no velocity dependence")),
     ("ex4", "(b) dmu/dv0 over v0 = 5, 10, 15, 100 floors each", ["ex4_macro", "--sweep"],
-     "b.velocity_dependence.slope_dmu_dv0", None, "b.velocity_dependence.ci95", (0.0, "no velocity dependence"), False),
+     "b.velocity_dependence.slope_dmu_dv0", None, "b.velocity_dependence.ci95", (0.0, "no velocity dependence")),
     ("bonus1", "mu, 3D object on spheres", ["bonus1_slide3d"], "floors.mu", "floors.mu_error", "floors.mu_ci95",
-     None, False),
-    ("bonus2", "largest sag", ["bonus2_marble"], "largest_sag", None, None, None, False),
-    ("bonus2", "bounces", ["bonus2_marble"], "bounce_count", None, None, None, False),
+     None),
+    ("bonus2", "largest sag", ["bonus2_marble"], "largest_sag", None, None, None),
+    ("bonus2", "bounces", ["bonus2_marble"], "bounce_count", None, None, None),
     ("bonus2", "final sag", ["bonus2_marble"], "final_sag", None, None,
-     ("field", "static.sag", "static equilibrium, solved directly"), False),
+     ("field", "static.sag", "static equilibrium, solved directly")),
     ("bonus3", "(a) P V / (N k T), 8 gases", ["bonus3_gas", "--seeds", "8"], "gases.ratio_wall_to_ideal.mean",
-     "gases.ratio_wall_to_ideal.mean_error", "gases.ratio_wall_to_ideal.ci95", (1.0, "ideal gas, Eq. 35"), False),
+     "gases.ratio_wall_to_ideal.mean_error", "gases.ratio_wall_to_ideal.ci95", (1.0, "ideal gas, Eq. 35")),
     ("bonus3", "(a) P_wall / closed-box hard-sphere law, 8 gases", ["bonus3_gas", "--seeds", "8"],
      "gases.ratio_wall_to_finite_box.mean", "gases.ratio_wall_to_finite_box.mean_error",
-     "gases.ratio_wall_to_finite_box.ci95", (1.0, "the law holds"), False),
+     "gases.ratio_wall_to_finite_box.ci95", (1.0, "the law holds")),
     ("bonus3", "(b) T_final / T_0, u = 1 m/s, 8 gases", ["bonus3_gas", "--seeds", "8"],
      "gases.temperature_ratio.mean", "gases.temperature_ratio.mean_error", "gases.temperature_ratio.ci95",
-     ("field", "gases.ratio_adiabat_closed_box", "adiabat of hard spheres in this box"), False),
+     ("field", "gases.ratio_adiabat_closed_box", "adiabat of hard spheres in this box")),
 ]
+
+
+def fail(message):
+    """Stops with exit 2 (a bad argument or a run that failed; 1 means a stale document)."""
+    sys.stderr.write("answers.py: %s\n" % message)
+    sys.exit(2)
 
 
 def lookup(results, path):
@@ -125,15 +131,15 @@ def run(build, cmd, scratch):
         with open(os.path.join(out, "summary.json")) as f:
             summary = json.load(f)
     except OSError:
-        sys.exit("answers.py: %s wrote no summary (exit %d): %s" % (" ".join(cmd), proc.returncode, proc.stderr))
+        fail("%s wrote no summary (exit %d): %s" % (" ".join(cmd), proc.returncode, proc.stderr))
     if summary.get("status") not in ("completed", "stopped"):
-        sys.exit("answers.py: %s ended with status %s (exit %d): %s"
-                 % (" ".join(cmd), summary.get("status"), proc.returncode, proc.stderr.strip()))
+        fail("%s ended with status %s (exit %d): %s"
+             % (" ".join(cmd), summary.get("status"), proc.returncode, proc.stderr.strip()))
     return summary
 
 
 def row_line(row, summary):
-    _, answer, cmd, value_path, error_path, interval_path, reference, _ = row
+    _, answer, cmd, value_path, error_path, interval_path, reference = row
     results = summary["results"]
     value = lookup(results, value_path)
     error = lookup(results, error_path) if error_path else None
@@ -197,12 +203,10 @@ def main():
     summaries, rows = {}, {k: [] for k, _, _ in EXERCISES}
     with tempfile.TemporaryDirectory() as scratch:
         for row in ROWS:
-            key, answer, cmd, slow = row[0], row[1], row[2], row[7]
-            keep = (a.check and slow) or (a.only and key != a.only)
-            if keep:
+            key, answer, cmd = row[0], row[1], row[2]
+            if a.only and key != a.only:
                 if (key, answer) not in old:
-                    sys.exit("answers.py: the document has no row '%s' of %s to keep; write it without --check"
-                             % (answer, key))
+                    fail("the document has no row '%s' of %s to keep; write it without --only" % (answer, key))
                 rows[key].append(old[(key, answer)])
                 continue
             if tuple(cmd) not in summaries:
