@@ -121,17 +121,17 @@ inline double characteristic_value(const Eigen::Matrix3d& a, double x) {
 /// A real eigenvalue estimate x of `a` refined by Newton steps on det(x I - A), whose derivative
 /// is the sum of the principal 2 x 2 minors of x I - A; kept only while the residual falls.
 inline double polish_real_eigenvalue(const Eigen::Matrix3d& a, double x) {
-  double r = std::abs(characteristic_value(a, x));
-  for (int it = 0; it < 4 && r > 0.0; ++it) {
+  double px = characteristic_value(a, x);
+  for (int it = 0; it < 4 && px != 0.0; ++it) {
     const Eigen::Matrix3d m = x * Eigen::Matrix3d::Identity() - a;
     const double dp = m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0) + m(0, 0) * m(2, 2) - m(0, 2) * m(2, 0) +
                       m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1);
     if (dp == 0.0) break;
-    const double y = x - characteristic_value(a, x) / dp;
-    const double ry = std::abs(characteristic_value(a, y));
-    if (!(ry < r)) break;
+    const double y = x - px / dp;
+    const double py = characteristic_value(a, y);
+    if (!(std::abs(py) < std::abs(px))) break;
     x = y;
-    r = ry;
+    px = py;
   }
   return x;
 }
