@@ -91,14 +91,11 @@ int main(int argc, char** argv) {
     const std::vector<std::string> parts =
         part == "all" ? (sweep ? std::vector<std::string>{"a", "b"} : std::vector<std::string>{"a", "b", "c"})
                       : std::vector<std::string>{part};
-    const auto sweep_for = [&](const std::string& name) {
-      return app::parse_number_list(sweep_speeds.empty() ? (name == "a" ? "3,5,7" : "5,10,15") : sweep_speeds, "sweep-v0",
-                                    {0.0, 1000.0, true, false}, 2);
-    };
     // Every part's definition is made and checked (range, floor, stability) before any output.
     std::vector<scenes::SlidingObjectDefinition> defs;
     std::vector<experiments::SlideSettings> settings;
     std::vector<TimeStepPlan> plans;
+    std::vector<std::vector<double>> speeds;  // each part's speeds of the sweep
     const auto policy = app::ensemble_policy(seeds);
     for (const auto& name : parts) {
       scenes::SlidingObjectDefinition d = base;
@@ -114,7 +111,11 @@ int main(int argc, char** argv) {
       }
       app::apply_slide_options(text, d, s);
       const bool floors = name != "c";  // part c asks whether the object tumbles, not for mu
-      const long runs = sweep ? static_cast<long>(sweep_for(name).size()) * surfaces
+      if (sweep) {
+        speeds.push_back(app::parse_number_list(sweep_speeds.empty() ? (name == "a" ? "3,5,7" : "5,10,15") : sweep_speeds,
+                                                "sweep-v0", {0.0, 1000.0, true, false}, 2));
+      }
+      const long runs = sweep ? static_cast<long>(speeds.back().size()) * surfaces
                               : (policy.automatic ? policy.max_floors : policy.floors);
       const long at_once = floors ? std::min<long>(app::sweep_threads(threads), runs) : 1;
       plans.push_back(app::plan_slide<2, CircleSurface>(d, s, text, at_once, &frames));
@@ -128,8 +129,7 @@ int main(int argc, char** argv) {
 
     app::Run run("ex4_macro", p, out_dir);
     for (std::size_t k = 0; k < parts.size() && sweep; ++k) {
-      app::slide_sweep_into<2, CircleSurface>(run, defs[k], settings[k], plans[k], sweep_for(parts[k]), surfaces, threads,
-                                              parts[k]);
+      app::slide_sweep_into<2, CircleSurface>(run, defs[k], settings[k], plans[k], speeds[k], surfaces, threads, parts[k]);
       if (interrupt_requested()) break;
     }
     for (std::size_t k = 0; k < parts.size() && !sweep; ++k) {
