@@ -188,6 +188,11 @@ int main(int argc, char** argv) {
       for (const GasRun& x : gases) io::write_row(csv, GasRunRow{&x, study.part_a, study.part_b});
       std::cout << e.answer;
       if (e.partial) run.set_status(RunStatus::interrupted);
+      if (e.failed > 0) {
+        run.distrust(std::to_string(e.failed) + " of " + std::to_string(e.gases) +
+                     " gases stopped with an error and are left out of the answers over the gases (see their seeds in "
+                     "gases.csv, finished = 0)");
+      }
       if (study.part_a && e.converged < 2) {
         run.distrust("(a): " + std::to_string(e.converged) + " of " + std::to_string(e.finished) +
                      " gases reached --target-error, too few for an error from their spread (raise --max-blocks "
