@@ -76,7 +76,7 @@ TEST_CASE("Ctrl-C (SIGINT) ends the run after the current step, observed", "[sim
     last = n;
     return true;
   });
-  detail::interrupt_flag() = 0;
+  springs::detail::interrupt_flag() = 0;
   CHECK(interrupted.status == RunStatus::interrupted);
   CHECK(interrupted.steps == 1);
   CHECK(last == 1);  // the last state was handed to the observer before stopping

@@ -339,9 +339,9 @@ TEST_CASE("An interrupted sweep counts only the runs that finished and draws no 
   const auto plan = experiments::plan_slide_time_step<2, CircleSurface>(d, s);
   // Ctrl-C arrives after the second run: no worker starts another.
   const auto r = experiments::run_slide_sweep<2, CircleSurface>(d, s, plan, {3.0, 5.0}, 3, 1, [](std::size_t i) {
-    if (i == 1) detail::springs_on_interrupt(2);
+    if (i == 1) springs::detail::springs_on_interrupt(2);
   });
-  detail::interrupt_flag() = 0;
+  springs::detail::interrupt_flag() = 0;
   CHECK(r.partial);
   CHECK(r.finished == 2);
   CHECK(r.groups[0].runs == 2);
