@@ -17,8 +17,11 @@
 ///   f.field(name, value, unit, description)          a measured or derived quantity;
 ///   f.answer(name, value, unit, description)         the same, one of the run's answers
 ///                                                     (printed in the console's answer block);
-///   f.answer(name, value, error, unit, description)  an answer with its standard error,
-///                                                     written as `name` and `name_error`;
+///   f.answer(name, value, error, unit, description)  an answer with its error (a standard
+///                                                     error, or for a deterministic answer
+///                                                     its discretisation error, as its
+///                                                     description says), written as `name`
+///                                                     and `name_error`;
 ///   f.group(name, sub, description)                  a nested result: `describe(f, sub)`, or
 ///                                                     a callable `sub(f)` for an inline group;
 ///   f.list(name, items, description)                 a std::vector of described items;
@@ -83,6 +86,11 @@ class CsvHeaderVisitor {
   void answer(const char* name, const T& value, const char* unit, const char* description) {
     field(name, value, unit, description);
   }
+  /// An answer with its error: two columns, name and name_error, in the same unit.
+  void answer(const char* name, double value, double, const char* unit, const char* description) {
+    field(name, value, unit, description);
+    names.push_back(std::string(name) + "_error [" + unit + "]");
+  }
 };
 
 /// Fills one row's numbers into a caller's buffer, without allocating (rows are written from
@@ -99,6 +107,10 @@ class CsvRowVisitor {
   template <class T>
   void answer(const char* name, const T& value, const char* unit, const char* description) {
     field(name, value, unit, description);
+  }
+  void answer(const char* name, double value, double error, const char* unit, const char* description) {
+    field(name, value, unit, description);
+    field(name, error, unit, description);
   }
   std::size_t count() const { return count_; }
 
