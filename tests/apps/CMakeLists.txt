@@ -45,13 +45,15 @@ set(S ${PROJECT_SOURCE_DIR}/scenarios)
 # ---- ex1 ------------------------------------------------------------------------------------------
 # The measured velocity variance against the stationary Ornstein-Uhlenbeck value: the second half
 # of the run spans 7.5 velocity correlation times m/c = 10 for 3 particles x 2 components, about 45
-# independent samples, so the estimate scatters by sqrt(2/45) = 21 %; allow 50 % (2.4 sigma).
+# independent samples, so the estimate scatters by about 21 %: the app's own standard error from
+# the AR(1) correlation must say so (between 15 and 30 %), and the variance lie within 3 of them.
 # The normal reading drifts at mean force / drag = 0.25/0.1 = 2.5; over the second half of 3000
 # steps (15 correlation times, 45 samples) its mean scatters by sqrt(0.126/45) = 0.053, with
 # Var(v) = 0.126 from the same formula for sigma = 0.5: allow 0.25 (5 sigma).
 springs_app_test(NAME ex1.default APP ex1_random
   CHECKS "s['status'] == 'completed'" "s['steps_taken'] == 1500" "s['parameters']['seed'] == 1"
-         "abs(s['results']['velocity_variance_second_half'] / s['results']['velocity_variance_stationary'] - 1) < 0.5")
+         "0.15 < s['results']['velocity_variance_second_half_error'] / s['results']['velocity_variance_stationary'] < 0.3"
+         "abs(s['results']['velocity_variance_second_half'] - s['results']['velocity_variance_stationary']) < 3 * s['results']['velocity_variance_second_half_error']")
 springs_app_test(NAME ex1.scenario APP ex1_random ARGS --scenario ${S}/ex1_random.toml --steps 200
   CHECKS "s['steps_taken'] == 200" "s['parameter_sources']['steps'] == 'command line'"
          "s['parameter_sources']['dt'] == 'scenario'")
@@ -69,8 +71,11 @@ springs_app_test(NAME ex1.unknown_option APP ex1_random ARGS --frobnicate 3 EXPE
   STDERR_REGEX "frobnicate" NO_OUTPUT)
 
 # ---- ex2 ------------------------------------------------------------------------------------------
+# Parts a, c and d: the step-halving error is the discretisation error itself, so the answer lies
+# within it of the closed form, with 50 % to spare for the next order.
 springs_app_test(NAME ex2.part_a APP ex2_spring ARGS --part a --t-end 3
   CHECKS "abs(s['results']['a']['period_numeric'] / s['results']['a']['period_analytic'] - 1) < 1e-4"
+         "abs(s['results']['a']['period_numeric'] - s['results']['a']['period_analytic']) < 1.5 * s['results']['a']['period_numeric_error']"
          "abs(s['results']['a']['length_min'] - 0.2) < 1e-4")
 springs_app_test(NAME ex2.part_b APP ex2_spring ARGS --part b --t-end 3 --sweep-periods 5
   CHECKS "s['results']['b']['energy_variation_per_oscillation'] < 1e-4"
@@ -82,11 +87,13 @@ springs_app_test(NAME ex2.dopri5_tol APP ex2_spring ARGS --part b --t-end 3 --sw
   CHECKS "s['parameters']['tol'] == 1e-10" "s['results']['b']['energy_variation_per_oscillation'] < 1e-8")
 springs_app_test(NAME ex2.part_c APP ex2_spring ARGS --scenario ${S}/ex2c_damped.toml --decay-dts 0.001,0.01
   CHECKS "abs(s['results']['c']['by_dt'][0]['relative_error']) < 2e-3"
+         "all(abs(p['decay_time_numeric'] - p['decay_time_analytic']) < 1.5 * p['decay_time_numeric_error'] for p in s['results']['c']['by_dt'])"
          "abs(s['results']['c']['by_dt'][1]['relative_error']) < 2e-2"
          "abs(s['results']['c']['decay_time_analytic'] - 4.605170186) < 1e-8")
 springs_app_test(NAME ex2.part_d APP ex2_spring ARGS --scenario ${S}/ex2d_rotating.toml
   CHECKS "abs(s['results']['d']['angular_momentum_initial'] - 9) < 1e-9"
          "abs(s['results']['d']['equilibrium_length_numeric'] - s['results']['d']['equilibrium_length_analytic']) < 1e-3"
+         "abs(s['results']['d']['equilibrium_length_numeric'] - s['results']['d']['equilibrium_length_analytic']) < 1.5 * s['results']['d']['equilibrium_length_numeric_error']"
          "abs(s['results']['d']['turning_points_numeric'][1] - s['results']['d']['turning_points_analytic'][1]) < 1e-3")
 springs_app_test(NAME ex2.bad_part APP ex2_spring ARGS --part e EXPECT_CODE 2
   STDERR_REGEX "option --part: value 'e' is not allowed" NO_OUTPUT)

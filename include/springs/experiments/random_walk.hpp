@@ -58,6 +58,7 @@ struct RandomWalkResult {
   Vector2 velocity_mean = Vector2::Zero();  ///< mean velocity over the second half [length/time]
   double drift_velocity = 0.0;          ///< the terminal drift force_mean / drag (NaN without drag) [length/time]
   double velocity_variance = 0.0;       ///< measured variance per component over the second half [length^2/time^2]
+  double velocity_variance_error = 0.0; ///< its standard error (0: none without drag) [length^2/time^2]
   std::optional<double> velocity_variance_stationary;  ///< the discrete OU value (none without drag)
   std::string answer;                   ///< the answer in words
   double wall_seconds = 0.0;            ///< run time [s]
@@ -71,8 +72,10 @@ void describe(F& f, const RandomWalkResult& r) {
   f.field("random_force_variance_per_component", r.force_variance, "force^2", "variance of the random force");
   f.field("velocity_mean_second_half", r.velocity_mean, "length/time", "mean velocity over the second half of the run");
   f.field("terminal_drift_velocity", r.drift_velocity, "length/time", "the mean force over the drag (none without drag)");
-  f.answer("velocity_variance_second_half", r.velocity_variance, "length^2/time^2",
-           "variance of a velocity component over the second half of the run");
+  f.answer("velocity_variance_second_half", r.velocity_variance, r.velocity_variance_error, "length^2/time^2",
+           "variance of a velocity component over the second half of the run, about the measured mean and corrected "
+           "for it; its standard error from the velocity's AR(1) correlation, phi = 1 - c dt/m (0 without drag: no "
+           "stationary state)");
   f.answer("velocity_variance_stationary", r.velocity_variance_stationary, "length^2/time^2",
            "the stationary variance of the discrete Ornstein-Uhlenbeck process, sigma^2 dt / (m (2c - c^2 dt/m))");
   f.answer("answer", r.answer, "", "the answer in words");
@@ -121,6 +124,14 @@ RandomWalkResult run_random_walk(const scenes::ThreeParticlesDefinition& d, cons
   const double mean_vx = count ? sum_vx / count : 0.0, mean_vy = count ? sum_vy / count : 0.0;
   r.velocity_mean = Vector2(mean_vx, mean_vy);
   r.velocity_variance = count ? (sum_v2 / count - mean_vx * mean_vx - mean_vy * mean_vy) / 2.0 : 0.0;
+  if (d.drag > 0 && count > 0) {
+    // Six independent series (three particles, two components) of count/3 samples, each an AR(1)
+    // series with phi = 1 - c dt/m (the kick with drag). Each component's mean is over its
+    // three series; the variance about it is corrected for what subtracting it removed.
+    const double phi = 1.0 - d.drag * plan.dt_used / d.mass;
+    r.velocity_variance /= 1.0 - analysis::ar1_mean_variance_ratio(phi, static_cast<double>(count) / 3.0, 3.0);
+    r.velocity_variance_error = analysis::ar1_variance_error(r.velocity_variance, phi, 2.0 * count);
+  }
   r.final_positions.assign(model.system.x.data(), model.system.x.data() + model.system.x.size());
   r.displacement_rms = std::sqrt((model.system.x - x0).rowwise().squaredNorm().mean());
   r.drift_velocity = d.drag > 0 ? r.force_mean / d.drag : std::numeric_limits<double>::quiet_NaN();
@@ -131,7 +142,8 @@ RandomWalkResult run_random_walk(const scenes::ThreeParticlesDefinition& d, cons
   std::ostringstream a;
   a << "Three particles random-walk under the " << (uniform ? "uniform" : "normal")
     << " random force and drag: rms displacement " << r.displacement_rms << " after " << r.run.time
-    << " time units. Over the second half the velocity variance per component is " << r.velocity_variance;
+    << " time units. Over the second half the velocity variance per component is " << r.velocity_variance
+    << " +- " << r.velocity_variance_error;
   if (r.velocity_variance_stationary) {
     a << " against " << *r.velocity_variance_stationary
       << " for the stationary state of the leap-frog kick with drag (a discrete Ornstein-Uhlenbeck process)";

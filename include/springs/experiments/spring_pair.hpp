@@ -10,6 +10,7 @@
 
 #include <springs/analysis/oscillation.hpp>
 #include <springs/analysis/rotating_spring.hpp>
+#include <springs/analysis/step_halving.hpp>
 #include <springs/integrators/integrator.hpp>
 #include <springs/interrupt.hpp>
 #include <springs/io/csv_writer.hpp>
@@ -97,6 +98,24 @@ RunResult simulate_pair(const scenes::TwoBodyDefinition& body, IntegratorKind ki
 
 inline double spring_length(const scenes::TwoBodyModel& m) { return (m.system.x.row(1) - m.system.x.row(0)).norm(); }
 
+/// The mean length of a rotating spring where its acceleration vanishes (l'' = 0 exactly where
+/// U'(l) = 0): l interpolated where the second difference of the sampled lengths changes sign;
+/// NaN when it never does [length].
+inline double equilibrium_length(const std::vector<double>& len) {
+  double sum = 0.0;
+  int crossings = 0;
+  for (std::size_t i = 2; i + 1 < len.size(); ++i) {
+    const double a0 = len[i] - 2 * len[i - 1] + len[i - 2];
+    const double a1 = len[i + 1] - 2 * len[i] + len[i - 1];
+    if ((a0 < 0) != (a1 < 0)) {
+      const double w = a0 / (a0 - a1);
+      sum += len[i - 1] + w * (len[i] - len[i - 1]);
+      ++crossings;
+    }
+  }
+  return crossings > 0 ? sum / crossings : std::numeric_limits<double>::quiet_NaN();
+}
+
 }  // namespace detail
 
 /// Plans the time series' step over the parts that run (part c has its own damping): --dt is
@@ -122,9 +141,18 @@ inline TimeStepPlan plan_spring_pair(const scenes::TwoBodyDefinition& body, cons
     }
   }
   const TimeStepPlan plan = plan_time_step(s.integrator, est, request);
-  for (char part : parts) step_count(part == 'c' ? damped_duration(body, s) : s.t_end, plan.dt, "--t-end");
+  // Parts a and d run again at dt/2 and dt/4 for the discretisation error of their answers, as
+  // does each of part c's decay_dts.
+  for (char part : parts) {
+    const double duration = part == 'c' ? damped_duration(body, s) : s.t_end;
+    step_count(duration, plan.dt, "--t-end");
+    if (part == 'a' || part == 'd') step_count(duration, plan.dt / 4, "--t-end at dt/4");
+  }
   if (std::find(parts.begin(), parts.end(), 'c') != parts.end()) {
-    for (double dt : s.decay_dts) step_count(damped_duration(body, s), dt, "part c's duration with --decay-dts");
+    for (double dt : s.decay_dts) {
+      step_count(damped_duration(body, s), dt, "part c's duration with --decay-dts");
+      step_count(damped_duration(body, s), dt / 4, "part c's duration with --decay-dts at dt/4");
+    }
   }
   return plan;
 }
@@ -149,6 +177,8 @@ void describe(F& f, const MotionSample& s) {
 
 struct MotionResult {
   double period_numeric = 0.0;   ///< mean period of the spring length [time]
+  double period_error = 0.0;     ///< its discretisation error, by step halving [time]
+  double period_order = 0.0;     ///< the observed order of that error (NaN: not asymptotic) [1]
   double period_analytic = 0.0;  ///< 2 pi / sqrt(2 ks/m) [time]
   double length_min = 0.0, length_max = 0.0;  ///< [length]
   double centre_of_mass_max_drift = 0.0;      ///< largest |x_cm - x_cm(0)| [length]
@@ -156,7 +186,9 @@ struct MotionResult {
 };
 template <class F>
 void describe(F& f, const MotionResult& r) {
-  f.answer("period_numeric", r.period_numeric, "time", "mean period of the spring length's oscillation");
+  f.answer("period_numeric", r.period_numeric, r.period_error, "time",
+           "mean period of the spring length's oscillation; its error is the discretisation error, by step halving");
+  f.field("period_error_order", r.period_order, "1", "observed order of that error (null: dt outside the asymptotic range)");
   f.answer("period_analytic", r.period_analytic, "time", "2 pi / sqrt(2 ks/m) (reduced mass m/2)");
   f.field("length_min", r.length_min, "length", "shortest spring length");
   f.field("length_max", r.length_max, "length", "longest spring length");
@@ -184,8 +216,21 @@ MotionResult run_motion(const scenes::TwoBodyDefinition& body, const SpringPairS
       io::write_row(*csv, row);
     }
   }, on_step);
+  // The same period at dt/2 and dt/4, without output, give its discretisation error.
+  const auto period_at = [&](double dt) {
+    std::vector<double> tt, ll;
+    detail::simulate_pair(body, s.integrator, s.tolerance, dt, s.t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2&) {
+      tt.push_back(time);
+      ll.push_back(detail::spring_length(m));
+    });
+    return analysis::mean_period(analysis::find_extrema(tt, ll));
+  };
   MotionResult r;
-  r.period_numeric = analysis::mean_period(analysis::find_extrema(t, len));
+  const auto period = analysis::step_halving_error(analysis::mean_period(analysis::find_extrema(t, len)),
+                                                   period_at(s.dt / 2), period_at(s.dt / 4));
+  r.period_numeric = period.value;
+  r.period_error = period.error;
+  r.period_order = period.order;
   r.period_analytic = scenes::two_body_period(body);
   r.length_min = *std::min_element(len.begin(), len.end());
   r.length_max = *std::max_element(len.begin(), len.end());
@@ -194,7 +239,7 @@ MotionResult run_motion(const scenes::TwoBodyDefinition& body, const SpringPairS
   a << "The particles, released at rest with the spring stretched by " << body.separation - body.rest_length
     << ", oscillate symmetrically about their fixed centre of mass (x = " << x_cm0 << ", drift " << x_cm_drift
     << "): the length swings between " << r.length_min << " and " << r.length_max << " with period " << r.period_numeric
-    << " (analytic 2 pi / sqrt(2 ks/m) = " << r.period_analytic << ").";
+    << " +- " << r.period_error << " (discretisation error, by step halving; analytic 2 pi / sqrt(2 ks/m) = " << r.period_analytic << ").";
   r.answer = a.str();
   return r;
 }
@@ -381,6 +426,7 @@ EnergyResult run_energy(const scenes::TwoBodyDefinition& body, const SpringPairS
 struct DecayPoint {
   double dt = 0.0;            ///< [time]
   double decay_time = 0.0;    ///< time for the amplitude to fall to the fraction [time]
+  double decay_time_error = 0.0;  ///< its discretisation error, by step halving [time]
   double analytic = 0.0;      ///< ln(1/fraction) m/kd [time]
   double relative_error = 0.0;  ///< (numeric - analytic) / analytic [1]
   double decay_rate = 0.0;    ///< fitted rate of the turning points' decay [1/time]
@@ -388,7 +434,8 @@ struct DecayPoint {
 template <class F>
 void describe(F& f, const DecayPoint& p) {
   f.field("dt", p.dt, "time", "time step");
-  f.answer("decay_time_numeric", p.decay_time, "time", "time for the amplitude to fall to the fraction");
+  f.answer("decay_time_numeric", p.decay_time, p.decay_time_error, "time",
+           "time for the amplitude to fall to the fraction; its error is the discretisation error, by step halving");
   f.field("decay_time_analytic", p.analytic, "time", "ln(1/fraction) m/kd");
   f.field("relative_error", p.relative_error, "1", "(numeric - analytic) / analytic");
   f.field("decay_rate_numeric", p.decay_rate, "1/time", "rate of the turning points' exponential decay");
@@ -433,21 +480,27 @@ DecayResult run_decay(const scenes::TwoBodyDefinition& base, const SpringPairSet
     io::write_row(*csv, row);
   }, on_step);
   std::ostringstream per_dt;
-  for (double dt : s.decay_dts) {
+  const auto decay_at = [&](double dt) {
     std::vector<double> t, len;
     detail::simulate_pair(body, s.integrator, s.tolerance, dt, t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2&) {
       t.push_back(time);
       len.push_back(detail::spring_length(m));
     });
-    const auto m = analysis::measure_decay(t, len, body.rest_length, s.fraction);
+    return analysis::measure_decay(t, len, body.rest_length, s.fraction);
+  };
+  for (double dt : s.decay_dts) {
+    const auto m = decay_at(dt);
+    // The same decay at dt/2 and dt/4 give its discretisation error.
+    const auto e = analysis::step_halving_error(m.time_to_fraction, decay_at(dt / 2).time_to_fraction,
+                                                decay_at(dt / 4).time_to_fraction);
     const double rel = (m.time_to_fraction - r.decay_time_analytic) / r.decay_time_analytic;
-    r.by_dt.push_back({dt, m.time_to_fraction, r.decay_time_analytic, rel, m.decay_rate});
+    r.by_dt.push_back({dt, m.time_to_fraction, e.error, r.decay_time_analytic, rel, m.decay_rate});
     if (decay_csv) io::write_row(*decay_csv, r.by_dt.back());
-    per_dt << (per_dt.tellp() > 0 ? ", " : "") << m.time_to_fraction << " (dt = " << dt << ")";
+    per_dt << (per_dt.tellp() > 0 ? ", " : "") << m.time_to_fraction << " +- " << e.error << " (dt = " << dt << ")";
   }
   std::ostringstream a;
   a << "With kd = " << body.kd << " the amplitude |r| = ||x1 - x2| - L| falls to " << s.fraction * 100
-    << " % of its start after t = " << per_dt.str() << ". Analytically r'' + 2(kd/m) r' + 2(ks/m) r = 0 gives "
+    << " % of its start after t = " << per_dt.str() << " (discretisation errors by step halving). Analytically r'' + 2(kd/m) r' + 2(ks/m) r = 0 gives "
     << "turning points decaying as exp(-(kd/m) t), so t = ln(" << 1.0 / s.fraction << ") m/kd = " << r.decay_time_analytic
     << ". The times differ with dt: leap-frog takes the damping force from the velocity half a step back, an "
        "O(dt) error in the decay rate, so they converge to the analytic value as dt shrinks.";
@@ -483,6 +536,7 @@ struct RotationResult {
   double angular_momentum_variation = 0.0;  ///< (max J - min J) / |J(0)| [1]
   double angular_velocity_min = 0.0, angular_velocity_max = 0.0;  ///< [1/time]
   double equilibrium_length_numeric = 0.0;  ///< mean length where l'' = 0 [length]
+  double equilibrium_length_error = 0.0;    ///< its discretisation error, by step halving [length]
   double equilibrium_length_analytic = 0.0; ///< root of J^2/(mu l^3) = ks (l - L) [length]
   double equilibrium_angular_velocity = 0.0;  ///< omega there [1/time]
   std::vector<double> turning_points_numeric, turning_points_analytic;  ///< shortest, longest length [length]
@@ -496,8 +550,8 @@ void describe(F& f, const RotationResult& r) {
           "(largest - smallest J) / |J(0)|, with synchronised velocities");
   f.field("angular_velocity_min", r.angular_velocity_min, "1/time", "smallest angular velocity");
   f.field("angular_velocity_max", r.angular_velocity_max, "1/time", "largest angular velocity");
-  f.answer("equilibrium_length_numeric", r.equilibrium_length_numeric, "length",
-           "mean length where the length's acceleration vanishes");
+  f.answer("equilibrium_length_numeric", r.equilibrium_length_numeric, r.equilibrium_length_error, "length",
+           "mean length where the length's acceleration vanishes; its error is the discretisation error, by step halving");
   f.answer("equilibrium_length_analytic", r.equilibrium_length_analytic, "length",
            "root of J^2/(mu l^3) = ks (l - L), mu = m/2");
   f.field("equilibrium_angular_velocity", r.equilibrium_angular_velocity, "1/time", "angular velocity at that length");
@@ -547,19 +601,16 @@ RotationResult run_rotation(const scenes::TwoBodyDefinition& base, const SpringP
   const double l_eq = rot.equilibrium_length();
   // The centre of mass is at rest, so all of E0 is in the relative motion: U(l) = E0 at the turning points.
   const auto [l_lo, l_hi] = rot.turning_points(e0);
-  // Numerically, l'' = 0 exactly where U'(l) = 0: interpolate l where the second difference of
-  // the sampled length changes sign.
-  double sum = 0.0;
-  int crossings = 0;
-  for (std::size_t i = 2; i + 1 < len.size(); ++i) {
-    const double a0 = len[i] - 2 * len[i - 1] + len[i - 2];
-    const double a1 = len[i + 1] - 2 * len[i] + len[i - 1];
-    if ((a0 < 0) != (a1 < 0)) {
-      const double w = a0 / (a0 - a1);
-      sum += len[i - 1] + w * (len[i] - len[i - 1]);
-      ++crossings;
-    }
-  }
+  // The same length at dt/2 and dt/4, without output, give its discretisation error.
+  const auto equilibrium_at = [&](double dt) {
+    std::vector<double> ll;
+    detail::simulate_pair(body, s.integrator, s.tolerance, dt, s.t_end, 1, [&](double, const scenes::TwoBodyModel& m, const Matrix2&) {
+      ll.push_back(detail::spring_length(m));
+    });
+    return detail::equilibrium_length(ll);
+  };
+  const auto equilibrium = analysis::step_halving_error(detail::equilibrium_length(len), equilibrium_at(s.dt / 2),
+                                                        equilibrium_at(s.dt / 4));
   const auto extrema = analysis::find_extrema(t, len);
   double num_lo = std::numeric_limits<double>::infinity(), num_hi = -num_lo;
   for (const auto& e : extrema) {
@@ -575,7 +626,8 @@ RotationResult run_rotation(const scenes::TwoBodyDefinition& base, const SpringP
   r.angular_momentum_variation = (j_max - j_min) / std::abs(j0);
   r.angular_velocity_min = w_min;
   r.angular_velocity_max = w_max;
-  r.equilibrium_length_numeric = crossings > 0 ? sum / crossings : std::numeric_limits<double>::quiet_NaN();
+  r.equilibrium_length_numeric = equilibrium.value;
+  r.equilibrium_length_error = equilibrium.error;
   r.equilibrium_length_analytic = l_eq;
   r.equilibrium_angular_velocity = rot.angular_velocity(l_eq);
   r.turning_points_numeric = {num_lo, num_hi};
@@ -587,6 +639,7 @@ RotationResult run_rotation(const scenes::TwoBodyDefinition& base, const SpringP
     << "half-step form). Its length oscillates between " << num_lo << " and " << num_hi << " (analytic turning points "
     << l_lo << " and " << l_hi << ") while the angular velocity swings between " << w_min << " and " << w_max
     << ". The equilibrium length, where the length's acceleration vanishes, is " << r.equilibrium_length_numeric
+    << " +- " << r.equilibrium_length_error << " (discretisation error, by step halving)"
     << " (analytic " << l_eq << ", from J^2/(mu l^3) = ks (l - L) with mu = m/2). It is longer than L = "
     << body.rest_length << " because the rotating masses need a centripetal force, m omega^2 l/2, which only a "
     << "stretched spring provides.";
