@@ -239,3 +239,30 @@ TEST_CASE("marble at rest: border reaction equals the weight; static solve and l
   // vertical acceleration (M a with a ~ omega^2 x swing, a few % of g).
   CHECK_THAT(r.last.border_force[1], WithinRel(weight, 0.05));
 }
+
+TEST_CASE("marble drop: the largest sag's step-halving error bounds its distance from the drops at dt/8 and dt/16") {
+  // The small net under the default (split-step) contact, leap-frog, to just past the first
+  // impact's deepest point. The sag there is not smooth in dt at the 0.2 % level (the lowest
+  // particle and the contact instants change with it), so the estimate is the distance moved over
+  // the halvings, not a fitted order: it must bound the distance to the finer drops, and be no
+  // more than three times it (an estimate that cannot fail would pass any bound).
+  scenes::NetDefinition d = small_net();
+  d.contact = ContactRule::split_step;
+  experiments::MarbleDropSettings st;
+  st.t_end = 0.6;
+  st.dt = experiments::tunnelling_time_step(d);
+  LeapFrog integrator;
+  auto sc = experiments::make_marble_drop(d, st);
+  const auto study = experiments::run_marble_study(sc, d, integrator, st, false,
+                                                   [](const auto&, const auto&, const auto&) {});
+  REQUIRE(study.drop.run.status == RunStatus::completed);
+  REQUIRE(study.drop.largest_sag_time < 0.45);  // the deepest point lies inside the run, not at its end
+  double actual = 0.0;
+  for (int k : {8, 16}) {
+    actual = std::max(actual, std::abs(study.largest_sag.value - drop(d, IntegratorKind::leapfrog, st.t_end, st.dt / k).largest_sag));
+  }
+  INFO("largest sag " << study.largest_sag.value << " at t = " << study.drop.largest_sag_time << ", error "
+                      << study.largest_sag.error << ", distance to dt/8 and dt/16 " << actual);
+  CHECK(actual <= study.largest_sag.error);
+  CHECK(study.largest_sag.error <= 3.0 * actual);
+}

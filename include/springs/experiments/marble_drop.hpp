@@ -4,6 +4,7 @@
 /// and energy ledgers, the bounces, the largest sag and the time to settle.
 
 #include <springs/analysis/static_equilibrium.hpp>
+#include <springs/analysis/step_halving.hpp>
 #include <springs/colliders/marble_contact.hpp>
 #include <springs/energies.hpp>
 #include <springs/energy_ledger.hpp>
@@ -93,8 +94,9 @@ struct Bounce {
 struct MarbleDropResult {
   RunResult run;
   std::vector<Bounce> bounces;   ///< completed bounces (a flight followed them)
-  double largest_sag = 0.0;      ///< -min over samples of the lowest net point [length]
+  double largest_sag = 0.0;      ///< -min of the lowest net point, the samples' minimum refined by a parabola [length]
   double largest_sag_time = 0.0; ///< [time]
+  double final_sag_swing = 0.0;  ///< peak-to-peak sag over the last 10 % of the run [length]
   double settle_time = std::numeric_limits<double>::quiet_NaN();  ///< NaN: not settled by t_end
   MarbleSample first, last;      ///< samples at t = 0 and at the end
   double max_momentum_residual = 0.0;  ///< max |P - P(0) - J_gravity - J_border| [mass length/time]
@@ -114,6 +116,19 @@ struct MarbleDropResult {
 };
 
 namespace detail {
+
+/// The vertex (t, y) of the parabola through three points t0 < t1 < t2 whose middle one is the
+/// lowest, if the parabola opens upwards and its vertex lies between t0 and t2 [time, length].
+inline std::optional<std::pair<double, double>> parabola_vertex(double t0, double y0, double t1, double y1, double t2,
+                                                                double y2) {
+  const double s01 = (y1 - y0) / (t1 - t0), s12 = (y2 - y1) / (t2 - t1);
+  const double a = (s12 - s01) / (t2 - t0);  // y = y1 + b (t - t1) + a (t - t1)^2
+  if (!(a > 0.0)) return std::nullopt;
+  const double b = s01 + a * (t1 - t0);
+  const double t = t1 - b / (2.0 * a);
+  if (!(t >= t0 && t <= t2)) return std::nullopt;
+  return std::make_pair(t, y1 - b * b / (4.0 * a));
+}
 
 /// The damping and drag forces of one force evaluation, per particle [force]: with r = x_a - x_b,
 /// the damping part of Eq. (5), -kd (r^ . rdot) r^ on a and the opposite on b, and -c v on every
@@ -289,9 +304,10 @@ MarbleDropResult run_marble_drop(scenes::MarbleNetScene& sc, I& integrator, cons
   Matrix3 x_prev = s.x, f_dissipative_prev = Matrix3::Zero(s.size(), 3), f_dissipative = f_dissipative_prev;
   Vector3 p0 = Vector3::Zero();
   double balance0 = 0.0;
-  std::vector<double> sample_t, sample_y;
+  std::vector<double> sample_t, sample_y, sample_low;
   sample_t.reserve(static_cast<std::size_t>(steps / every + 2));
   sample_y.reserve(sample_t.capacity());
+  sample_low.reserve(sample_t.capacity());
 
   // Bounce detection: a flight is a run of steps with no particle inside the marble lasting at
   // least flight_min; a bounce is the contact phase between two flights.
@@ -438,6 +454,7 @@ MarbleDropResult run_marble_drop(scenes::MarbleNetScene& sc, I& integrator, cons
       check(step, t, m);
       sample_t.push_back(t);
       sample_y.push_back(m.marble_y);
+      sample_low.push_back(m.lowest_net_y);
       result.last = m;
       on_sample(m, static_cast<const ParticleSystem<3>&>(s), static_cast<const Matrix3&>(v_n));
       if (settings.stop_on_drift && !result.energy.kept()) {
@@ -473,6 +490,26 @@ MarbleDropResult run_marble_drop(scenes::MarbleNetScene& sc, I& integrator, cons
     hi = std::max(hi, sample_y[k]);
   }
   result.tail_swing = hi - lo;
+  double low_lo = result.last.lowest_net_y, low_hi = low_lo;
+  for (std::size_t k = 0; k < sample_low.size(); ++k) {
+    if (sample_t[k] < 0.9 * result.run.time) continue;
+    low_lo = std::min(low_lo, sample_low[k]);
+    low_hi = std::max(low_hi, sample_low[k]);
+  }
+  result.final_sag_swing = low_hi - low_lo;
+  // The deepest sample, refined: the vertex of the parabola through it and its neighbours (the
+  // sampled minimum alone is late or early by up to half a sample interval, an error of order
+  // a (interval/2)^2 / 2 in the sag; the parabola's is third order in the interval).
+  const auto deepest = std::min_element(sample_low.begin(), sample_low.end());
+  if (deepest != sample_low.end() && deepest != sample_low.begin() && deepest + 1 != sample_low.end()) {
+    const std::size_t k = static_cast<std::size_t>(deepest - sample_low.begin());
+    const auto vertex = detail::parabola_vertex(sample_t[k - 1], sample_low[k - 1], sample_t[k], sample_low[k],
+                                                sample_t[k + 1], sample_low[k + 1]);
+    if (vertex) {
+      result.largest_sag_time = vertex->first;
+      result.largest_sag = -vertex->second;
+    }
+  }
   // Settled only if it stayed in the band for at least the last 10 % of the run.
   if (!std::isnan(settle) && settle > 0.9 * result.run.time) settle = std::numeric_limits<double>::quiet_NaN();
   result.settle_time = settle;
@@ -538,18 +575,50 @@ inline RestComparison compare_with_rest(const MarbleDropResult& r, const scenes:
 /// A drop and what it is measured against: the free weight and the static rest.
 struct MarbleDropStudy {
   MarbleDropResult drop;
+  analysis::StepHalvingError largest_sag;  ///< the largest sag and its discretisation error (step halving) [length]
   double weight_free = 0.0;            ///< g (M + m (n-2)^2), the weight the border carries at rest [force]
   std::optional<RestComparison> rest;  ///< the static equilibrium (when asked for and not interrupted)
 };
 
 /// Runs the drop (run_marble_drop) and, when `static_solve` is set and the run was not
 /// interrupted, compares its end with the static equilibrium; a signal during that solve ends
-/// it unconverged (no rest answer) and the study's status is then "interrupted".
+/// it unconverged (no rest answer) and the study's status is then "interrupted". The largest
+/// sag's discretisation error comes from the same drop at dt/2 and dt/4, run only until a
+/// quarter past the time of the largest sag (six times the steps of that stretch: about a tenth
+/// of the drop's cost with the defaults, whose deepest point is the first impact). Those drops
+/// reuse `scene`, which ends as the last of them: the study needs no more memory than one drop.
 template <class I, class OnSample>
 MarbleDropStudy run_marble_study(scenes::MarbleNetScene& scene, const scenes::NetDefinition& d, I& integrator,
                                  const MarbleDropSettings& settings, bool static_solve, OnSample&& on_sample) {
   MarbleDropStudy s;
+  const I pristine = integrator;
   s.drop = run_marble_drop(scene, integrator, settings, std::forward<OnSample>(on_sample));
+  s.largest_sag.value = s.drop.largest_sag;
+  if (s.drop.run.status != RunStatus::interrupted && s.drop.largest_sag > 0.0) {
+    const auto largest_sag_at = [&](double dt) {
+      MarbleDropSettings cut = settings;
+      cut.dt = dt;
+      cut.t_end = std::min(settings.t_end, 1.25 * s.drop.largest_sag_time + 2.0 * settings.sample_interval);
+      cut.stop_on_drift = false;
+      scene = scenes::MarbleNetScene{};  // the drop's memory is released before the next one is built
+      scene = make_marble_drop(d, cut);
+      I fresh = pristine;
+      const auto r = run_marble_drop(scene, fresh, cut, [](const MarbleSample&, const ParticleSystem<3>&, const Matrix3&) {});
+      return r.largest_sag;
+    };
+    // A halved drop that fails leaves the error unknown (NaN: the run reports the answer missing).
+    try {
+      const double half = largest_sag_at(settings.dt / 2);
+      const double quarter = interrupt_requested() ? half : largest_sag_at(settings.dt / 4);
+      if (interrupt_requested()) {
+        s.drop.run.status = RunStatus::interrupted;
+      } else {
+        s.largest_sag = analysis::step_halving_error(s.drop.largest_sag, half, quarter);
+      }
+    } catch (const SimulationError&) {
+      s.largest_sag.error = std::numeric_limits<double>::quiet_NaN();
+    }
+  }
   s.weight_free = d.g * (d.marble_mass + d.particle_mass * static_cast<double>((d.n - 2) * (d.n - 2)));
   if (static_solve && s.drop.run.status != RunStatus::interrupted) {
     s.rest = compare_with_rest(s.drop, d);
@@ -615,7 +684,9 @@ void describe(F& f, const RestComparison& c) {
 template <class F>
 void describe(F& f, const MarbleDropStudy& s) {
   const MarbleDropResult& r = s.drop;
-  f.answer("largest_sag", r.largest_sag, "length", "deepest the net went");
+  f.answer("largest_sag", s.largest_sag.value, s.largest_sag.error, "length",
+           "deepest the net went; its error is the discretisation error, by step halving");
+  f.field("largest_sag_error_order", s.largest_sag.order, "1", "observed order of that error (null: not asymptotic)");
   f.field("largest_sag_time", r.largest_sag_time, "time", "when");
   f.list("bounces", r.bounces, "the bounces, each ended by a flight");
   f.answer("bounce_count", static_cast<long>(r.bounces.size()), "1", "bounces");
@@ -627,7 +698,8 @@ void describe(F& f, const MarbleDropStudy& s) {
   f.field("settled", std::isfinite(r.settle_time), "", "the marble settled before the end");
   f.field("final_marble_y", r.last.marble_y, "length", "the marble's centre at the end");
   f.field("final_lowest_net_y", r.last.lowest_net_y, "length", "the lowest net point at the end");
-  f.answer("final_sag", -r.last.lowest_net_y, "length", "the sag at the end");
+  f.answer("final_sag", -r.last.lowest_net_y, 0.5 * r.final_sag_swing, "length",
+           "the sag at the end; its error is half its peak-to-peak swing over the last 10 % of the run");
   f.field("tail_swing", r.tail_swing, "length", "peak-to-peak marble height over the last 10 % of the run");
   f.field("weight_free", s.weight_free, "force", "weight of the marble and the free net particles");
   f.field("final_border_force_y", r.last.border_force[1], "force", "the border's vertical force at the end");
