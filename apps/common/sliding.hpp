@@ -257,11 +257,30 @@ inline std::string floors_summary(const analysis::FrictionOverFloors& f) {
          " trusted alone; " + f.verdict;
 }
 
+/// "N of M runs blew up and are left out (v0 = .., seed ..: error; ...)": the failed runs of a
+/// sweep or ensemble, the first three named with their error; empty when none failed.
+template <int Dim>
+std::string failed_runs_text(const std::vector<experiments::SweepRun<Dim>>& runs, const char* what) {
+  std::string named;
+  long failed = 0;
+  for (const auto& x : runs) {
+    if (x.error.empty()) continue;
+    if (++failed <= 3) {
+      named += (named.empty() ? "" : "; ") + ("v0 = " + io::format_number(x.v0) + ", seed " + std::to_string(x.seed) +
+                                              ": " + x.error);
+    }
+  }
+  if (failed == 0) return "";
+  return std::to_string(failed) + " of " + std::to_string(runs.size()) + " " + what +
+         " blew up and are left out of the answers (" + named + (failed > 3 ? "; ..." : "") + ")";
+}
+
 /// mu of the slide `first` over the floors --seeds asks for (experiments::run_slide_ensemble),
 /// after the run itself. When more than one floor ran: the ensemble's block (results.floors, or
 /// results.<part>_floors for a part of a run) and OUT/floors.csv (<part>_floors.csv; one row per
 /// finished floor, the columns of sweep.csv). The run is distrusted (status "untrusted", exit 3)
-/// when its headline mu is not trusted, with the reason and what to change. A slide whose own
+/// when a floor blew up (naming it) or its headline mu is not trusted, with the reason and what
+/// to change. A slide whose own
 /// energy books failed, or that was interrupted, ends on its own status and runs no more floors.
 template <int Dim, class Floor>
 void slide_floors(Run& run, const scenes::SlidingObjectDefinition& d, const experiments::SlideSettings& s,
@@ -280,6 +299,9 @@ void slide_floors(Run& run, const scenes::SlidingObjectDefinition& d, const expe
     std::cout << (part.empty() ? "" : "(" + part + ") ") << floors_summary(e.friction) << "\n";
   }
   if (e.partial) run.set_status(RunStatus::interrupted);
+  if (const std::string failed = failed_runs_text(e.runs, "floors"); !failed.empty()) {
+    run.distrust((part.empty() ? "" : part + ": ") + failed);
+  }
   if (!e.trusted()) {
     run.distrust((part.empty() ? "" : part + ": ") + "mu " + (e.single() ? "of this floor" : "over the floors") +
                  ": " + e.verdict() + (e.floors < 256 ? " (more floors: --seeds N or --seeds auto)" : ""));
@@ -288,8 +310,8 @@ void slide_floors(Run& run, const scenes::SlidingObjectDefinition& d, const expe
 
 /// Runs the sweep (experiments::run_slide_sweep) of the run, or of its part `part`: OUT/sweep.csv
 /// (<part>_sweep.csv; finished runs only), results (results.<part>), one line per speed. An
-/// interrupted sweep is marked so and reports what finished; a speed whose mu is not trusted
-/// distrusts the run (status "untrusted", exit 3), naming the speed and why.
+/// interrupted sweep is marked so and reports what finished; a run that blew up, or a speed whose
+/// mu is not trusted, distrusts the run (status "untrusted", exit 3), naming it and why.
 template <int Dim, class Floor>
 void slide_sweep_into(Run& run, const scenes::SlidingObjectDefinition& d, const experiments::SlideSettings& s,
                       const TimeStepPlan& plan, const std::vector<double>& speeds, long surfaces, long threads_option,
@@ -317,6 +339,9 @@ void slide_sweep_into(Run& run, const scenes::SlidingObjectDefinition& d, const 
     }
   }
   if (r.partial) run.set_status(RunStatus::interrupted);
+  if (const std::string failed = failed_runs_text(r.runs, "runs"); !failed.empty()) {
+    run.distrust((part.empty() ? "" : part + ": ") + failed);
+  }
   if (!untrusted.empty()) {
     run.distrust((part.empty() ? "" : part + ": ") + "mu not trusted at " + untrusted + " (more floors: --surfaces N)");
   }
