@@ -45,21 +45,23 @@ EXERCISES = [
 # A path is a dotted path into summary.json's results; [k] indexes a list.
 ROWS = [
     ("ex1", "velocity variance per component, second half", ["ex1_random"], "velocity_variance_second_half",
-     None, None, ("field", "velocity_variance_stationary", "stationary discrete Ornstein-Uhlenbeck")),
-    ("ex2", "(a) period", ["ex2_spring"], "a.period_numeric", None, None,
+     "velocity_variance_second_half_error", None, ("field", "velocity_variance_stationary", "stationary discrete Ornstein-Uhlenbeck")),
+    ("ex2", "(a) period", ["ex2_spring"], "a.period_numeric", "a.period_numeric_error", None,
      ("field", "a.period_analytic", "2 pi / sqrt(2 ks/m)")),
     ("ex2", "(b) energy variation per oscillation, leap-frog dt = 0.001", ["ex2_spring"],
-     "b.energy_variation_per_oscillation", None, None, None),
+     "b.energy_variation_per_oscillation", None, None, (20.0 * 1e-3 ** 2 / 4, "(omega dt)^2/4, leap-frog's leading order")),
     ("ex2", "(b) largest leap-frog dt with < 1 % energy variation", ["ex2_spring"],
-     "b.largest_dt_under_tolerance.leapfrog.largest_dt", None, None, None),
+     "b.largest_dt_under_tolerance.leapfrog.largest_dt", None, None,
+     (0.2 / math.sqrt(20.0), "0.2/omega, where (omega dt)^2/4 = 1 %")),
     ("ex2", "(b) leap-frog stability limit", ["ex2_spring"], "b.leapfrog_stability_limit_dt", None, None,
      (0.447214, "2/omega")),
-    ("ex2", "(c) time to decay to 10 %, dt = 0.001", ["ex2_spring"], "c.by_dt[0].decay_time_numeric", None, None,
+    ("ex2", "(c) time to decay to 10 %, dt = 0.001", ["ex2_spring"], "c.by_dt[0].decay_time_numeric",
+     "c.by_dt[0].decay_time_numeric_error", None,
      ("field", "c.decay_time_analytic", "ln(10) m / kd")),
     ("ex2", "(d) angular momentum, relative variation", ["ex2_spring"], "d.angular_momentum_relative_variation",
      None, None, (0.0, "conserved")),
-    ("ex2", "(d) equilibrium length of the rotating spring", ["ex2_spring"], "d.equilibrium_length_numeric", None,
-     None, ("field", "d.equilibrium_length_analytic", "J^2/(mu l^3) = ks (l - L)")),
+    ("ex2", "(d) equilibrium length of the rotating spring", ["ex2_spring"], "d.equilibrium_length_numeric",
+     "d.equilibrium_length_numeric_error", None, ("field", "d.equilibrium_length_analytic", "J^2/(mu l^3) = ks (l - L)")),
     ("ex3", "mu, v0 = 3", ["ex3_micro", "--v0", "3"], "floors.mu", "floors.mu_error", "floors.mu_ci95", None),
     ("ex3", "mu, v0 = 5", ["ex3_micro", "--v0", "5"], "floors.mu", "floors.mu_error", "floors.mu_ci95", None),
     ("ex3", "mu, v0 = 7", ["ex3_micro", "--v0", "7"], "floors.mu", "floors.mu_error", "floors.mu_ci95", None),
@@ -74,9 +76,9 @@ ROWS = [
      "b.velocity_dependence.slope_dmu_dv0", None, "b.velocity_dependence.ci95", (0.0, "no velocity dependence")),
     ("bonus1", "mu, 3D object on spheres", ["bonus1_slide3d"], "floors.mu", "floors.mu_error", "floors.mu_ci95",
      None),
-    ("bonus2", "largest sag", ["bonus2_marble"], "largest_sag", None, None, None),
+    ("bonus2", "largest sag", ["bonus2_marble"], "largest_sag", "largest_sag_error", None, None),
     ("bonus2", "bounces", ["bonus2_marble"], "bounce_count", None, None, None),
-    ("bonus2", "final sag", ["bonus2_marble"], "final_sag", None, None,
+    ("bonus2", "final sag", ["bonus2_marble"], "final_sag", "final_sag_error", None,
      ("field", "static.sag", "static equilibrium, solved directly")),
     ("bonus3", "(a) P V / (N k T), 8 gases", ["bonus3_gas", "--seeds", "8"], "gases.ratio_wall_to_ideal.mean",
      "gases.ratio_wall_to_ideal.mean_error", "gases.ratio_wall_to_ideal.ci95", (1.0, "ideal gas, Eq. 35")),
@@ -171,7 +173,7 @@ def document(rows_by_exercise):
     lines = [BEGIN]
     for key, title, page in EXERCISES:
         lines += ["", "## %s" % title, "", "Details, figures and what the options change: [%s](%s)." % (page, page), "",
-                  "| answer | value +- standard error | 95 % interval | reference | difference | command |",
+                  "| answer | value +- error | 95 % interval | reference | difference | command |",
                   "|---|---|---|---|---|---|"]
         lines += rows_by_exercise[key]
     lines += ["", END]
