@@ -82,7 +82,8 @@ int main(int argc, char** argv) {
     scenes::NetDefinition& d = o.net;
     app::Parameters p("bonus2_marble",
                       "Bonus exercise 2 (section 3.7): a marble dropped into an elastic net with a fixed border.\n"
-                      "Units read as SI (m, kg, s). Writes marble.csv and summary.json to --out.");
+                      "Units read as SI (m, kg, s). Writes marble.csv and summary.json to --out.",
+                      io::UnitSystem::si);
     p.add("n", d.n, "particles along each side of the net (n x n)", "particles", app::Range::closed(3, 1001));
     p.add("spacing", d.spacing, "h, distance between neighbouring net particles as built", "length", app::Range::positive());
     p.add("particle-mass", d.particle_mass, "mass of each net particle", "mass", app::Range::positive());

@@ -68,7 +68,8 @@ int main(int argc, char** argv) {
                       "(a) the pressure on the walls, P = sum |dp| / (t A) (Eq. 36), against PV = NkT (Eq. 35) and the\n"
                       "hard-sphere corrections, and the kinetic energy over time; (b) the walls close at --wall-speed from\n"
                       "--volume-factor times the volume of (a) to it, the temperature against the box side. SI units.\n"
-                      "V = NkT/P is the volume the centres reach: the walls are L = V^(1/3) + 2r apart.");
+                      "V = NkT/P is the volume the centres reach: the walls are L = V^(1/3) + 2r apart.",
+                      io::UnitSystem::si);
     p.add("part", d.part, "which part to run", {"a", "b", "both"});
     p.add("particles", g.particles, "number of molecules N", "1", app::Range::closed(1, 1e7));
     p.add("radius", g.radius, "molecule radius r", "m", app::Range::positive(1e-3));

@@ -191,7 +191,7 @@ def plot_energies(figs, table, stem, title):
     dashed) against time."""
     t = table["t"]
     fig, ax = plt.subplots()
-    energies = table.with_unit(("energy", "J"))
+    energies = table.with_unit(("energy (normalised)", "J"))
     names = [n for n in energies if n != "E_internal"]
     if not names:
         raise PlotError("%s has no energy column" % table.path)

@@ -17,6 +17,7 @@
 #include "usage_error.hpp"
 
 #include <springs/io/format.hpp>
+#include <springs/io/units.hpp>
 
 #include <CLI/CLI.hpp>
 #include <toml++/toml.h>
@@ -56,7 +57,10 @@ using TextCheck = std::function<void(const std::string&)>;
 
 class Parameters {
  public:
-  Parameters(std::string app_name, std::string description) : app_(description), name_(std::move(app_name)) {
+  /// `units`: the app's unit system, in which every option's unit (and the run's outputs, which
+  /// take it from here) is written (springs/io/units.hpp).
+  Parameters(std::string app_name, std::string description, io::UnitSystem units = io::UnitSystem::normalised)
+      : app_(description), name_(std::move(app_name)), units_(units) {
     app_.name(name_);
     app_.set_version_flag("--version", std::string(name_ + " (springs) ") + SPRINGS_APP_VERSION);
     app_.add_option("--scenario", scenario_path_, "TOML file with parameter values; command-line options override it");
@@ -217,6 +221,7 @@ class Parameters {
   bool is_default(const std::string& name) const { return source(name) == Source::default_value; }
 
   const std::string& scenario_path() const { return scenario_path_; }
+  io::UnitSystem units() const { return units_; }
 
   /// Re-checks a parameter after the app changed it (e.g. a part-dependent default).
   void recheck(const std::string& name) const { check(find(name)); }
@@ -303,10 +308,10 @@ class Parameters {
     entries_.push_back(std::move(e));
   }
 
-  static std::string describe(const std::string& help, const std::string& unit, const std::string& shown,
-                              const std::string& allowed) {
+  std::string describe(const std::string& help, const std::string& unit, const std::string& shown,
+                       const std::string& allowed) const {
     std::string text = help;
-    if (!unit.empty()) text += " [" + unit + "]";
+    if (!unit.empty()) text += " [" + io::unit_label(unit, units_) + "]";
     text += " (default " + shown + "; " + allowed + ")";
     return text;
   }
@@ -412,6 +417,7 @@ class Parameters {
 
   CLI::App app_;
   std::string name_;
+  io::UnitSystem units_;
   std::string scenario_path_;
   std::vector<Entry> entries_;
 };

@@ -115,6 +115,7 @@ Json to_json(const R& r) {
 /// answers are marked, and so are the fields whose null means "it did not happen" (may_be_null). Built from a prototype (a default value): the table, not the data.
 class SchemaVisitor {
  public:
+  explicit SchemaVisitor(io::UnitSystem units = io::UnitSystem::normalised) : units_(units) {}
   Json fields = Json::array();
 
   template <class T>
@@ -131,11 +132,11 @@ class SchemaVisitor {
     answer(name, value, unit, description);
     fields.back()["error"] = std::string(name) + "_error";
     fields.push_back(entry((std::string(name) + "_error").c_str(), "number", unit,
-                           ("standard error of " + std::string(name)).c_str()));
+                           ("error of " + std::string(name) + ", as its description says").c_str()));
   }
   template <class S>
   void group(const char* name, const S& sub, const char* description) {
-    SchemaVisitor g;
+    SchemaVisitor g(units_);
     io::describe_group(g, sub);
     Json e = entry(name, "group", "", description);
     e["fields"] = std::move(g.fields);
@@ -143,7 +144,7 @@ class SchemaVisitor {
   }
   template <class S>
   void list(const char* name, const std::vector<S>& items, const char* description) {
-    SchemaVisitor g;
+    SchemaVisitor g(units_);
     describe(g, items.empty() ? S{} : items.front());
     Json e = entry(name, "list", "", description);
     e["fields"] = std::move(g.fields);
@@ -156,27 +157,28 @@ class SchemaVisitor {
   }
 
  private:
-  static Json entry(const char* name, const char* kind, const char* unit, const char* description) {
+  Json entry(const char* name, const char* kind, const char* unit, const char* description) const {
     Json e = Json::object();
     e["name"] = name;
     e["kind"] = kind;
-    if (*unit) e["unit"] = unit;
+    if (*unit) e["unit"] = io::unit_label(unit, units_);
     e["description"] = description;
     return e;
   }
+  io::UnitSystem units_;
 };
 
 template <class R>
-Json schema_of(const R& prototype) {
-  SchemaVisitor v;
+Json schema_of(const R& prototype, io::UnitSystem units = io::UnitSystem::normalised) {
+  SchemaVisitor v(units);
   describe(v, prototype);
   return std::move(v.fields);
 }
 
 /// The columns of a CSV file of row type Row, for the schema.
 template <class Row>
-Json csv_schema(const Row& prototype = Row{}) {
-  return schema_of(prototype);
+Json csv_schema(const Row& prototype = Row{}, io::UnitSystem units = io::UnitSystem::normalised) {
+  return schema_of(prototype, units);
 }
 
 /// The answers of a described result as console lines, "  friction.mu = 0.17 +- 0.02", with
@@ -184,7 +186,8 @@ Json csv_schema(const Row& prototype = Row{}) {
 /// "answer") as its own paragraph.
 class AnswerPrinter {
  public:
-  explicit AnswerPrinter(std::string prefix = "") : prefix_(std::move(prefix)) {}
+  explicit AnswerPrinter(std::string prefix = "", io::UnitSystem units = io::UnitSystem::normalised)
+      : prefix_(std::move(prefix)), units_(units) {}
   std::vector<std::string> lines;
 
   template <class T>
@@ -211,14 +214,14 @@ class AnswerPrinter {
   }
   template <class S>
   void group(const char* name, const S& sub, const char*) {
-    AnswerPrinter g(prefix_ + name + ".");
+    AnswerPrinter g(prefix_ + name + ".", units_);
     io::describe_group(g, sub);
     lines.insert(lines.end(), g.lines.begin(), g.lines.end());
   }
   template <class S>
   void list(const char* name, const std::vector<S>& items, const char*) {
     for (std::size_t i = 0; i < items.size(); ++i) {
-      AnswerPrinter g(prefix_ + name + "[" + std::to_string(i) + "].");
+      AnswerPrinter g(prefix_ + name + "[" + std::to_string(i) + "].", units_);
       describe(g, items[i]);
       lines.insert(lines.end(), g.lines.begin(), g.lines.end());
     }
@@ -247,16 +250,18 @@ class AnswerPrinter {
       return s.str();
     }
   }
-  static std::string unit_text(const char* unit) {
+  std::string unit_text(const char* unit) const {
     const std::string u = unit;
-    return u.empty() || u == "1" ? "" : " [" + u + "]";
+    return u.empty() || u == "1" ? "" : " [" + io::unit_label(u, units_) + "]";
   }
   std::string prefix_;
+  io::UnitSystem units_;
 };
 
 template <class R>
-std::vector<std::string> answer_lines(const R& r, const std::string& prefix = "") {
-  AnswerPrinter p(prefix);
+std::vector<std::string> answer_lines(const R& r, const std::string& prefix = "",
+                                      io::UnitSystem units = io::UnitSystem::normalised) {
+  AnswerPrinter p(prefix, units);
   describe(p, r);
   return p.lines;
 }

@@ -46,8 +46,10 @@ class Run {
  public:
   /// Creates the output folder (every input was validated before this) and clears an earlier
   /// run's files from it (make_output_dir).
+  /// The outputs write units in the parameters' unit system (Parameters::units).
   Run(const std::string& app_name, const Parameters& params, const std::string& out_dir)
-      : app_(app_name), folder_(make_output_dir(out_dir)), summary_(summary_head(app_name, params)) {}
+      : app_(app_name), units_(params.units()), folder_(make_output_dir(out_dir)),
+        summary_(summary_head(app_name, params)) {}
 
   Run(const Run&) = delete;
   Run& operator=(const Run&) = delete;
@@ -61,8 +63,8 @@ class Run {
     files_.emplace_back();
     File& f = files_.back();
     f.name = file;
-    f.columns = csv_schema(prototype);
-    io::open_table(f.csv, (folder_ / file).string(), prototype);
+    f.columns = csv_schema(prototype, units_);
+    io::open_table(f.csv, (folder_ / file).string(), prototype, units_);
     return f.csv;
   }
 
@@ -71,15 +73,15 @@ class Run {
   template <class T>
   void record(const std::string& key, const T& value) {
     extras_.emplace_back(key, to_json(value));
-    extras_schema_[key] = schema_of(value);
+    extras_schema_[key] = schema_of(value, units_);
   }
 
   /// The results of a single-part run.
   template <class R>
   void results(const R& r) {
     results_ = to_json(r);
-    results_schema_ = schema_of(r);
-    answers_ = answer_lines(r);
+    results_schema_ = schema_of(r, units_);
+    answers_ = answer_lines(r, "", units_);
     missing_ = io::missing_answers(r);
   }
 
@@ -91,8 +93,8 @@ class Run {
     results_schema_.push_back(Json{{"name", name},
                                    {"kind", "group"},
                                    {"description", description.empty() ? "part " + name : description},
-                                   {"fields", schema_of(r)}});
-    for (const auto& line : answer_lines(r, name + ".")) answers_.push_back(line);
+                                   {"fields", schema_of(r, units_)}});
+    for (const auto& line : answer_lines(r, name + ".", units_)) answers_.push_back(line);
     for (auto& m : io::missing_answers(r, name + ".")) missing_.push_back(std::move(m));
   }
 
@@ -314,6 +316,7 @@ class Run {
   }
 
   std::string app_;
+  io::UnitSystem units_;  // the parameters' unit system, for every output
   std::filesystem::path folder_;
   Json summary_;
   std::vector<std::pair<std::string, Json>> extras_;

@@ -87,7 +87,8 @@ TEST_CASE("the schema lists every field, an empty list's and an absent optional'
   CHECK(s[4]["fields"][0]["unit"] == "1");
   CHECK(s[5]["kind"] == "list");
   CHECK(s[5]["fields"][0]["name"] == "x");
-  CHECK(s[5]["fields"][0]["unit"] == "length");
+  CHECK(s[5]["fields"][0]["unit"] == "length (normalised)");
+  CHECK(app::schema_of(r, io::UnitSystem::si)[5]["fields"][0]["unit"] == "m");  // SI: the word's unit
   CHECK(s[6]["kind"] == "optional");
   CHECK(s[7]["kind"] == "number");
   CHECK(s[8]["kind"] == "list of numbers");
@@ -107,14 +108,23 @@ TEST_CASE("the answer lines are the answers only, with units and errors, and the
 }
 
 TEST_CASE("a slide's CSV header and rows come from its field table", "[results]") {
+  // Normalised units (the slide's): the dimension words, said to be normalised.
+  const std::string n = " (normalised)]";
   CHECK(io::csv_columns<experiments::SlideSample<2>>() ==
-        std::vector<std::string>{"t [time]", "E_k [energy]", "E_p [energy]", "E_spring [energy]", "E_tot [energy]",
-                                 "E_internal [energy]", "x_cm [length]", "y_cm [length]", "vx_cm [length/time]",
-                                 "vy_cm [length/time]", "v_slide [length/time]", "contacts [1]", "angle [rad]"});
+        std::vector<std::string>{"t [time" + n, "E_k [energy" + n, "E_p [energy" + n, "E_spring [energy" + n,
+                                 "E_tot [energy" + n, "E_internal [energy" + n, "x_cm [length" + n, "y_cm [length" + n,
+                                 "vx_cm [length/time" + n, "vy_cm [length/time" + n, "v_slide [length/time" + n,
+                                 "contacts [1]", "angle [rad]"});
   const auto three = io::csv_columns<experiments::SlideSample<3>>();
   CHECK(three.size() == 15);
-  CHECK(three[8] == "z_cm [length]");
-  CHECK(three[11] == "vz_cm [length/time]");
+  CHECK(three[8] == "z_cm [length" + n);
+  CHECK(three[11] == "vz_cm [length/time" + n);
+  // SI: each dimension word its SI unit.
+  const auto si = io::csv_columns(experiments::SlideSample<2>{}, io::UnitSystem::si);
+  CHECK(si[0] == "t [s]");
+  CHECK(si[1] == "E_k [J]");
+  CHECK(si[8] == "vx_cm [m/s]");
+  CHECK(si[12] == "angle [rad]");
 
   // A row written and read back holds the sample's values in the header's order, exactly
   // (the shortest round-trip decimal form).

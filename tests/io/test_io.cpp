@@ -1,6 +1,7 @@
 // Output files: CSV header and rows, checked and atomic writes, number formatting.
 #include <springs/io/csv_writer.hpp>
 #include <springs/io/output_file.hpp>
+#include <springs/io/units.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -108,4 +109,20 @@ TEST_CASE("write_file_atomically: all of the new text or the old file, no tempor
   CHECK_THROWS_WITH(io::write_file_atomically("/nonexistent-dir/s.json", "x"),
                     Contains("cannot open /nonexistent-dir/s.json.tmp-") && Contains("No such file or directory"));
   std::remove(path.c_str());
+}
+
+TEST_CASE("units are written in the run's unit system, word by word", "[io][units]") {
+  using io::UnitSystem;
+  CHECK(io::unit_label("force time/length", UnitSystem::si) == "N s/m");
+  CHECK(io::unit_label("mass length^2/time", UnitSystem::si) == "kg m^2/s");
+  CHECK(io::unit_label("length/time^2", UnitSystem::si) == "m/s^2");
+  CHECK(io::unit_label("energy", UnitSystem::normalised) == "energy (normalised)");
+  CHECK(io::unit_label("1/time", UnitSystem::normalised) == "1/time (normalised)");
+  // No dimension word: as written, in either system (a pure number, SI already, a count).
+  for (const char* unit : {"1", "", "Pa", "s", "particles", "rad"}) {
+    CHECK(io::unit_label(unit, UnitSystem::normalised) == unit);
+    CHECK(io::unit_label(unit, UnitSystem::si) == unit);
+  }
+  // Whole words only: a word that merely contains a dimension word is not one.
+  CHECK(io::unit_label("timesteps", UnitSystem::si) == "timesteps");
 }

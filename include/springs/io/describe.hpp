@@ -10,7 +10,8 @@
 ///   }
 ///
 /// Each line is one field: its name, its value (the getter), its unit ("1" for a pure number,
-/// "" for text and flags) and what it means. Everything the project writes about a result is
+/// "" for text and flags; dimension words such as "length/time", written out for the run's unit
+/// system by units.hpp) and what it means. Everything the project writes about a result is
 /// generated from that one table by a visitor F: the summary.json block, the CSV header and
 /// rows, the console's answer block and the schema that the plotting tool and the docs read.
 /// A visitor F offers
@@ -33,6 +34,7 @@
 /// library); the CSV visitors are here, since experiments write their time series themselves.
 
 #include <springs/io/csv_writer.hpp>
+#include <springs/io/units.hpp>
 
 #include <cmath>
 #include <cstddef>
@@ -71,16 +73,18 @@ void describe_group(F& f, const S& sub) {
   }
 }
 
-/// A row type's columns: "name [unit]" for every field, in order. CSV rows are flat: each
-/// field is one number (groups, lists and text are refused when the header is built).
+/// A row type's columns: "name [unit]" for every field, in order, the unit written for the
+/// run's unit system (units.hpp). CSV rows are flat: each field is one number (groups, lists and
+/// text are refused when the header is built).
 class CsvHeaderVisitor {
  public:
+  explicit CsvHeaderVisitor(UnitSystem units = UnitSystem::normalised) : units_(units) {}
   std::vector<std::string> names;
 
   template <class T>
   void field(const char* name, const T&, const char* unit, const char*) {
     static_assert(std::is_arithmetic_v<T>, "a CSV column holds one number");
-    names.push_back(std::string(name) + " [" + unit + "]");
+    names.push_back(std::string(name) + " [" + unit_label(unit, units_) + "]");
   }
   template <class T>
   void answer(const char* name, const T& value, const char* unit, const char* description) {
@@ -89,8 +93,11 @@ class CsvHeaderVisitor {
   /// An answer with its error: two columns, name and name_error, in the same unit.
   void answer(const char* name, double value, double, const char* unit, const char* description) {
     field(name, value, unit, description);
-    names.push_back(std::string(name) + "_error [" + unit + "]");
+    field((std::string(name) + "_error").c_str(), value, unit, description);
   }
+
+ private:
+  UnitSystem units_;
 };
 
 /// Fills one row's numbers into a caller's buffer, without allocating (rows are written from
@@ -122,8 +129,8 @@ class CsvRowVisitor {
 
 /// The CSV header of row type Row, from its field table (a default Row gives the columns).
 template <class Row>
-std::vector<std::string> csv_columns(const Row& prototype = Row{}) {
-  CsvHeaderVisitor v;
+std::vector<std::string> csv_columns(const Row& prototype = Row{}, UnitSystem units = UnitSystem::normalised) {
+  CsvHeaderVisitor v(units);
   describe(v, prototype);
   return v.names;
 }
@@ -142,8 +149,9 @@ void write_row(CsvWriter& csv, const Row& row) {
 
 /// Opens `path` with the columns of Row.
 template <class Row>
-void open_table(CsvWriter& csv, const std::string& path, const Row& prototype = Row{}) {
-  csv.open(path, csv_columns(prototype));
+void open_table(CsvWriter& csv, const std::string& path, const Row& prototype = Row{},
+                UnitSystem units = UnitSystem::normalised) {
+  csv.open(path, csv_columns(prototype, units));
 }
 
 /// Collects the answers of a result that have no value: a number that is NaN or infinite (or
