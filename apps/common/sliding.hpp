@@ -303,8 +303,10 @@ void slide_floors(Run& run, const scenes::SlidingObjectDefinition& d, const expe
     run.distrust((part.empty() ? "" : part + ": ") + failed);
   }
   if (!e.trusted()) {
+    const std::string verdict = e.verdict();
+    const bool advised = verdict.find("--seeds") != std::string::npos;  // the verdict already says what to change
     run.distrust((part.empty() ? "" : part + ": ") + "mu " + (e.single() ? "of this floor" : "over the floors") +
-                 ": " + e.verdict() + (e.floors < 256 ? " (more floors: --seeds N or --seeds auto)" : ""));
+                 ": " + verdict + (e.floors < 256 && !advised ? " (more floors: --seeds N or --seeds auto)" : ""));
   }
 }
 
