@@ -99,22 +99,34 @@ RunResult simulate_pair(const scenes::TwoBodyDefinition& body, IntegratorKind ki
 inline double spring_length(const scenes::TwoBodyModel& m) { return (m.system.x.row(1) - m.system.x.row(0)).norm(); }
 
 /// The mean length of a rotating spring where its acceleration vanishes (l'' = 0 exactly where
-/// U'(l) = 0): l interpolated where the second difference of the sampled lengths changes sign;
-/// NaN when it never does [length].
-inline double equilibrium_length(const std::vector<double>& len) {
-  double sum = 0.0;
-  int crossings = 0;
-  for (std::size_t i = 2; i + 1 < len.size(); ++i) {
-    const double a0 = len[i] - 2 * len[i - 1] + len[i - 2];
-    const double a1 = len[i + 1] - 2 * len[i] + len[i - 1];
+/// U'(l) = 0), fed one sampled length at a time: l interpolated where the second difference of
+/// the lengths changes sign.
+class EquilibriumLength {
+ public:
+  void add(double length) {
+    if (n_ == 4) {
+      for (int k = 0; k < 3; ++k) l_[k] = l_[k + 1];
+      n_ = 3;
+    }
+    l_[n_++] = length;
+    if (n_ < 4) return;
+    const double a0 = l_[2] - 2 * l_[1] + l_[0];
+    const double a1 = l_[3] - 2 * l_[2] + l_[1];
     if ((a0 < 0) != (a1 < 0)) {
       const double w = a0 / (a0 - a1);
-      sum += len[i - 1] + w * (len[i] - len[i - 1]);
-      ++crossings;
+      sum_ += l_[1] + w * (l_[2] - l_[1]);
+      ++crossings_;
     }
   }
-  return crossings > 0 ? sum / crossings : std::numeric_limits<double>::quiet_NaN();
-}
+  /// NaN when the second difference never changed sign [length].
+  double value() const { return crossings_ > 0 ? sum_ / crossings_ : std::numeric_limits<double>::quiet_NaN(); }
+
+ private:
+  double l_[4] = {0.0, 0.0, 0.0, 0.0};
+  int n_ = 0;
+  double sum_ = 0.0;
+  int crossings_ = 0;
+};
 
 }  // namespace detail
 
@@ -201,39 +213,44 @@ void describe(F& f, const MotionResult& r) {
 template <class OnStep = NoPairObserver>
 MotionResult run_motion(const scenes::TwoBodyDefinition& body, const SpringPairSettings& s, io::CsvWriter* csv,
                         OnStep&& on_step = OnStep{}) {
-  std::vector<double> t, len;
   double x_cm_drift = 0.0;
+  double length_min = std::numeric_limits<double>::infinity(), length_max = -length_min;
   const double x_cm0 = 0.5 * body.separation;
   MotionSample row;
+  analysis::TurningPoints turning;
+  analysis::PeriodMeter period_meter;
+  long n = 0;
   detail::simulate_pair(body, s.integrator, s.tolerance, s.dt, s.t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2&) {
-    t.push_back(time);
-    len.push_back(detail::spring_length(m));
+    const double length = detail::spring_length(m);
+    if (const auto e = turning.add(time, length)) period_meter.add(*e);
+    length_min = std::min(length_min, length);
+    length_max = std::max(length_max, length);
     x_cm_drift = std::max(x_cm_drift, std::abs(m.system.centre_of_mass()[0] - x_cm0));
-    if (csv && (t.size() - 1) % static_cast<std::size_t>(s.sample_every) == 0) {
+    if (csv && n % s.sample_every == 0) {
       row.t = time;
       row.x = m.system.x;
-      row.length = len.back();
+      row.length = length;
       io::write_row(*csv, row);
     }
+    ++n;
   }, on_step);
   // The same period at dt/2 and dt/4, without output, give its discretisation error.
   const auto period_at = [&](double dt) {
-    std::vector<double> tt, ll;
+    analysis::TurningPoints points;
+    analysis::PeriodMeter meter;
     detail::simulate_pair(body, s.integrator, s.tolerance, dt, s.t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2&) {
-      tt.push_back(time);
-      ll.push_back(detail::spring_length(m));
+      if (const auto e = points.add(time, detail::spring_length(m))) meter.add(*e);
     });
-    return analysis::mean_period(analysis::find_extrema(tt, ll));
+    return meter.period();
   };
   MotionResult r;
-  const auto period = analysis::step_halving_error(analysis::mean_period(analysis::find_extrema(t, len)),
-                                                   period_at(s.dt / 2), period_at(s.dt / 4));
+  const auto period = analysis::step_halving_error(period_meter.period(), period_at(s.dt / 2), period_at(s.dt / 4));
   r.period_numeric = period.value;
   r.period_error = period.error;
   r.period_order = period.order;
   r.period_analytic = scenes::two_body_period(body);
-  r.length_min = *std::min_element(len.begin(), len.end());
-  r.length_max = *std::max_element(len.begin(), len.end());
+  r.length_min = length_min;
+  r.length_max = length_max;
   r.centre_of_mass_max_drift = x_cm_drift;
   std::ostringstream a;
   a << "The particles, released at rest with the spring stretched by " << body.separation - body.rest_length
@@ -325,16 +342,15 @@ namespace detail {
 inline double energy_variation(const scenes::TwoBodyDefinition& body, IntegratorKind kind, double tol, double dt,
                                long periods) {
   const double period = scenes::two_body_period(body);
-  std::vector<double> t, e;
+  analysis::EnergyVariationMeter meter(period);
   try {
     simulate_pair(body, kind, tol, dt, periods * period, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2& v) {
-      t.push_back(time);
-      e.push_back(m.energies(v).total());
+      meter.add(time, m.energies(v).total());
     });
   } catch (const SimulationError&) {
     return std::numeric_limits<double>::infinity();
   }
-  const double var = analysis::max_variation_per_period(t, e, period);
+  const double var = meter.result();
   return std::isnan(var) ? std::numeric_limits<double>::infinity() : var;
 }
 
@@ -377,13 +393,15 @@ template <class OnStep = NoPairObserver>
 EnergyResult run_energy(const scenes::TwoBodyDefinition& body, const SpringPairSettings& s, io::CsvWriter* csv,
                         OnStep&& on_step = OnStep{}) {
   const double period = scenes::two_body_period(body);
-  std::vector<double> t, e;
+  analysis::EnergyVariationMeter meter(period);
+  double e_first = 0.0, e_last = 0.0;
   long n = 0;
   PairEnergySample row;
   detail::simulate_pair(body, s.integrator, s.tolerance, s.dt, s.t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2& v) {
     const Energies en = m.energies(v);
-    t.push_back(time);
-    e.push_back(en.total());
+    meter.add(time, en.total());
+    if (n == 0) e_first = en.total();
+    e_last = en.total();
     if (csv && n % s.sample_every == 0) {
       row.t = time;
       row.energies = en;
@@ -394,8 +412,8 @@ EnergyResult run_energy(const scenes::TwoBodyDefinition& body, const SpringPairS
   const auto model = scenes::make_two_body(body);
   const auto est = estimate_stability(model.system, model.forces.get<SpringForce>().springs);
   EnergyResult r;
-  r.energy_initial = e.front();
-  r.energy_variation = analysis::max_variation_per_period(t, e, period);
+  r.energy_initial = e_first;
+  r.energy_variation = meter.result();
   r.leapfrog_limit = est.leapfrog_dt;
   r.tolerance = s.energy_tolerance;
   r.leapfrog = detail::dt_sweep(body, s, IntegratorKind::leapfrog);
@@ -403,10 +421,10 @@ EnergyResult run_energy(const scenes::TwoBodyDefinition& body, const SpringPairS
   // What the energy did is said from the run, not assumed: a symplectic method keeps it in a
   // bounded band, any other may drift; the change over the run is printed for both.
   const bool symplectic = with_integrator(s.integrator, [](auto i) { return decltype(i)::symplectic; });
-  r.energy_change = (e.back() - e.front()) / e.front();
+  r.energy_change = (e_last - e_first) / e_first;
   const auto number = [](const std::optional<double>& x) { return x ? std::to_string(*x) : std::string("not found"); };
   std::ostringstream a;
-  a << "With " << integrator_name(s.integrator) << " at dt = " << s.dt << " the total energy " << e.front()
+  a << "With " << integrator_name(s.integrator) << " at dt = " << s.dt << " the total energy " << e_first
     << " varies by " << r.energy_variation * 100 << " % per oscillation and changes by " << r.energy_change * 100
     << " % over the run"
     << (symplectic ? ": a symplectic method, its error stays bounded (no drift)"
@@ -481,12 +499,11 @@ DecayResult run_decay(const scenes::TwoBodyDefinition& base, const SpringPairSet
   }, on_step);
   std::ostringstream per_dt;
   const auto decay_at = [&](double dt) {
-    std::vector<double> t, len;
+    analysis::DecayMeter meter(body.rest_length, s.fraction);
     detail::simulate_pair(body, s.integrator, s.tolerance, dt, t_end, 1, [&](double time, const scenes::TwoBodyModel& m, const Matrix2&) {
-      t.push_back(time);
-      len.push_back(detail::spring_length(m));
+      meter.add(time, detail::spring_length(m));
     });
-    return analysis::measure_decay(t, len, body.rest_length, s.fraction);
+    return meter.result();
   };
   for (double dt : s.decay_dts) {
     const auto m = decay_at(dt);
@@ -566,7 +583,9 @@ template <class OnStep = NoPairObserver>
 RotationResult run_rotation(const scenes::TwoBodyDefinition& base, const SpringPairSettings& s, io::CsvWriter* csv,
                             OnStep&& on_step = OnStep{}) {
   const scenes::TwoBodyDefinition body = rotating_body(base, s);
-  std::vector<double> t, len;
+  detail::EquilibriumLength equilibrium_meter;
+  analysis::TurningPoints turning;
+  double num_lo = std::numeric_limits<double>::infinity(), num_hi = -num_lo, length_sum = 0.0;
   double j_min = std::numeric_limits<double>::infinity(), j_max = -j_min, j0 = 0.0, e0 = 0.0;
   double w_min = j_min, w_max = -j_min;
   long n = 0;
@@ -584,8 +603,14 @@ RotationResult run_rotation(const scenes::TwoBodyDefinition& base, const SpringP
     j_max = std::max(j_max, jn);
     w_min = std::min(w_min, omega);
     w_max = std::max(w_max, omega);
-    t.push_back(time);
-    len.push_back(r.norm());
+    const double length = r.norm();
+    equilibrium_meter.add(length);
+    if (const auto e = turning.add(time, length)) {
+      num_lo = std::min(num_lo, e->value);
+      num_hi = std::max(num_hi, e->value);
+    }
+    if (n == 0) num_lo = std::min(num_lo, length);  // released with no radial velocity: a turning point
+    length_sum += length;
     if (csv && n % s.sample_every == 0) {
       row.t = time;
       row.angular_momentum = jn;
@@ -603,24 +628,15 @@ RotationResult run_rotation(const scenes::TwoBodyDefinition& base, const SpringP
   const auto [l_lo, l_hi] = rot.turning_points(e0);
   // The same length at dt/2 and dt/4, without output, give its discretisation error.
   const auto equilibrium_at = [&](double dt) {
-    std::vector<double> ll;
+    detail::EquilibriumLength meter;
     detail::simulate_pair(body, s.integrator, s.tolerance, dt, s.t_end, 1, [&](double, const scenes::TwoBodyModel& m, const Matrix2&) {
-      ll.push_back(detail::spring_length(m));
+      meter.add(detail::spring_length(m));
     });
-    return detail::equilibrium_length(ll);
+    return meter.value();
   };
-  const auto equilibrium = analysis::step_halving_error(detail::equilibrium_length(len), equilibrium_at(s.dt / 2),
+  const auto equilibrium = analysis::step_halving_error(equilibrium_meter.value(), equilibrium_at(s.dt / 2),
                                                         equilibrium_at(s.dt / 4));
-  const auto extrema = analysis::find_extrema(t, len);
-  double num_lo = std::numeric_limits<double>::infinity(), num_hi = -num_lo;
-  for (const auto& e : extrema) {
-    num_lo = std::min(num_lo, e.value);
-    num_hi = std::max(num_hi, e.value);
-  }
-  num_lo = std::min(num_lo, len.front());
-  double mean_length = 0.0;
-  for (double l : len) mean_length += l;
-  mean_length /= static_cast<double>(len.size());
+  const double mean_length = length_sum / static_cast<double>(n);
   RotationResult r;
   r.angular_momentum_initial = j0;
   r.angular_momentum_variation = (j_max - j_min) / std::abs(j0);
