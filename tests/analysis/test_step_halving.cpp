@@ -29,6 +29,11 @@ TEST_CASE("step halving claims no order where the answer does not converge", "[a
   const auto e = analysis::step_halving_error(1.0, 1.1, 0.9);
   CHECK(std::isnan(e.order));
   CHECK_THAT(e.error, WithinRel(0.3, 1e-12));
+  // Differences that shrink too slowly for an order (ratio 1.25): the tail still to come,
+  // |d1| r/(r - 1) = 5 |d1|, not just the distance moved.
+  const auto slow = analysis::step_halving_error(1.0, 0.9, 0.82);
+  CHECK(std::isnan(slow.order));
+  CHECK_THAT(slow.error, WithinRel(0.1 * 1.25 / 0.25, 1e-9));
   // An answer independent of dt has no discretisation error.
   const auto exact = analysis::step_halving_error(3.0, 3.0, 3.0);
   CHECK(exact.error == 0.0);

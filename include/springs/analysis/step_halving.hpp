@@ -12,6 +12,7 @@
 /// from the velocity half a step back), and a measurement from samples (a turning point, a
 /// crossing) adds an error of its own that shrinks with dt as well.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -25,11 +26,12 @@ struct StepHalvingError {
 };
 
 /// The error of a_dt from the same answer at dt/2 and dt/4. In the asymptotic range (the
-/// differences shrink, d1/d2 >= 1.5, i.e. p >= 0.58) the error is |d1| / (1 - 2^-p). Outside it
-/// (the differences do not shrink, or change sign: dt is too large for the leading term to
-/// dominate) no order is claimed and the error is |d1| + |d2|, the distance the answer moved over
-/// the two halvings, which is then the only honest scale. Both differences zero (an answer exact
-/// to rounding, or independent of dt) give error 0.
+/// differences shrink, d1/d2 >= 1.5, i.e. p >= 0.58) the error is |d1| / (1 - 2^-p). Below it
+/// no order is claimed: differences that shrink slowly (1 < d1/d2 < 1.5) leave the geometric
+/// tail |d1| r/(r - 1) still to come, which is kept when it exceeds the distance moved,
+/// |d1| + |d2|; differences that change sign or grow (dt too large for the leading term to
+/// dominate) give that distance, the only honest scale. Both differences zero (an answer exact to
+/// rounding, or independent of dt) give error 0.
 inline StepHalvingError step_halving_error(double a_dt, double a_half, double a_quarter) {
   StepHalvingError r;
   r.value = a_dt;
@@ -41,6 +43,7 @@ inline StepHalvingError step_halving_error(double a_dt, double a_half, double a_
     r.error = std::abs(d1) * ratio / (ratio - 1.0);  // d1 / (1 - 2^-p) with 2^p = ratio
   } else {
     r.error = std::abs(d1) + std::abs(d2);
+    if (ratio > 1.0 && std::isfinite(ratio)) r.error = std::max(r.error, std::abs(d1) * ratio / (ratio - 1.0));
   }
   return r;
 }
