@@ -53,3 +53,15 @@ TEST_CASE("exercise 2: the rotating spring's equilibrium length error explains i
   const auto r = experiments::run_rotation(body, s, nullptr);
   check_explains(r.equilibrium_length_numeric, r.equilibrium_length_error, r.equilibrium_length_analytic);
 }
+
+TEST_CASE("exercise 2: an adaptive integrator's answers carry no step-halving estimate", "[experiments][spring_pair]") {
+  // dopri5's dt is its output interval; its error is set by the tolerance, so halving dt would
+  // measure the sampling, not the method: the error is 0 (printed "no error estimate").
+  const scenes::TwoBodyDefinition body;
+  experiments::SpringPairSettings s;
+  s.integrator = IntegratorKind::dopri5;
+  s.t_end = 3.0;
+  const auto r = experiments::run_motion(body, s, nullptr);
+  CHECK(r.period_error == 0.0);
+  CHECK(std::abs(r.period_numeric - r.period_analytic) < 1e-4 * r.period_analytic);
+}

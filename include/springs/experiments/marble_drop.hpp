@@ -584,9 +584,11 @@ struct MarbleDropStudy {
 /// interrupted, compares its end with the static equilibrium; a signal during that solve ends
 /// it unconverged (no rest answer) and the study's status is then "interrupted". The largest
 /// sag's discretisation error comes from the same drop at dt/2 and dt/4, run only until a
-/// quarter past the time of the largest sag (six times the steps of that stretch: about a tenth
-/// of the drop's cost with the defaults, whose deepest point is the first impact). Those drops
-/// reuse `scene`, which ends as the last of them: the study needs no more memory than one drop.
+/// quarter past the time of the largest sag (six times the steps of that stretch: with the
+/// defaults, whose deepest point is the first impact at 0.71 s of 20, a quarter of the drop's
+/// steps more; the drop's wall_seconds then counts them too). Those drops reuse `scene`, which
+/// ends as the last of them: the study needs no more memory than one drop. An adaptive
+/// integrator gets no estimate (error 0): its dt is only its output interval.
 template <class I, class OnSample>
 MarbleDropStudy run_marble_study(scenes::MarbleNetScene& scene, const scenes::NetDefinition& d, I& integrator,
                                  const MarbleDropSettings& settings, bool static_solve, OnSample&& on_sample) {
@@ -594,7 +596,9 @@ MarbleDropStudy run_marble_study(scenes::MarbleNetScene& scene, const scenes::Ne
   const I pristine = integrator;
   s.drop = run_marble_drop(scene, integrator, settings, std::forward<OnSample>(on_sample));
   s.largest_sag.value = s.drop.largest_sag;
-  if (s.drop.run.status != RunStatus::interrupted && s.drop.largest_sag > 0.0) {
+  // An adaptive integrator's dt is its output interval only: no step-halving estimate (error 0).
+  if (!is_adaptive_v<I> && s.drop.run.status != RunStatus::interrupted && s.drop.largest_sag > 0.0) {
+    const auto started = std::chrono::steady_clock::now();
     const auto largest_sag_at = [&](double dt) {
       MarbleDropSettings cut = settings;
       cut.dt = dt;
@@ -618,6 +622,7 @@ MarbleDropStudy run_marble_study(scenes::MarbleNetScene& scene, const scenes::Ne
     } catch (const SimulationError&) {
       s.largest_sag.error = std::numeric_limits<double>::quiet_NaN();
     }
+    s.drop.wall_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   }
   s.weight_free = d.g * (d.marble_mass + d.particle_mass * static_cast<double>((d.n - 2) * (d.n - 2)));
   if (static_solve && s.drop.run.status != RunStatus::interrupted) {
@@ -685,7 +690,8 @@ template <class F>
 void describe(F& f, const MarbleDropStudy& s) {
   const MarbleDropResult& r = s.drop;
   f.answer("largest_sag", s.largest_sag.value, s.largest_sag.error, "length",
-           "deepest the net went; its error is the discretisation error, by step halving");
+           "deepest the net went; its error is the discretisation error, by step halving (0: none for an "
+           "adaptive integrator)");
   f.field("largest_sag_error_order", s.largest_sag.order, "1", "observed order of that error (null: not asymptotic)");
   f.field("largest_sag_time", r.largest_sag_time, "time", "when");
   f.list("bounces", r.bounces, "the bounces, each ended by a flight");

@@ -98,6 +98,21 @@ RunResult simulate_pair(const scenes::TwoBodyDefinition& body, IntegratorKind ki
 
 inline double spring_length(const scenes::TwoBodyModel& m) { return (m.system.x.row(1) - m.system.x.row(0)).norm(); }
 
+/// The discretisation error of `answer`, measured at dt, from `at(dt/2)` and `at(dt/4)`
+/// (analysis::step_halving_error). An adaptive integrator's dt is only its output interval
+/// (its error is set by the tolerance), so halving it measures nothing of the kind: no estimate
+/// (error 0, and the two runs are not made).
+template <class At>
+analysis::StepHalvingError discretisation_error(IntegratorKind kind, double answer, double dt, At&& at) {
+  const bool adaptive = with_integrator(kind, [](auto i) { return is_adaptive_v<decltype(i)>; });
+  if (adaptive) {
+    analysis::StepHalvingError none;
+    none.value = answer;
+    return none;
+  }
+  return analysis::step_halving_error(answer, at(dt / 2), at(dt / 4));
+}
+
 /// The mean length of a rotating spring where its acceleration vanishes (l'' = 0 exactly where
 /// U'(l) = 0), fed one sampled length at a time: l interpolated where the second difference of
 /// the lengths changes sign.
@@ -199,7 +214,8 @@ struct MotionResult {
 template <class F>
 void describe(F& f, const MotionResult& r) {
   f.answer("period_numeric", r.period_numeric, r.period_error, "time",
-           "mean period of the spring length's oscillation; its error is the discretisation error, by step halving");
+           "mean period of the spring length's oscillation; its error is the discretisation error, by step halving (0: "
+           "none for an adaptive integrator)");
   f.field("period_error_order", r.period_order, "1", "observed order of that error (null: dt outside the asymptotic range)");
   f.answer("period_analytic", r.period_analytic, "time", "2 pi / sqrt(2 ks/m) (reduced mass m/2)");
   f.field("length_min", r.length_min, "length", "shortest spring length");
@@ -244,7 +260,7 @@ MotionResult run_motion(const scenes::TwoBodyDefinition& body, const SpringPairS
     return meter.period();
   };
   MotionResult r;
-  const auto period = analysis::step_halving_error(period_meter.period(), period_at(s.dt / 2), period_at(s.dt / 4));
+  const auto period = detail::discretisation_error(s.integrator, period_meter.period(), s.dt, period_at);
   r.period_numeric = period.value;
   r.period_error = period.error;
   r.period_order = period.order;
@@ -453,7 +469,8 @@ template <class F>
 void describe(F& f, const DecayPoint& p) {
   f.field("dt", p.dt, "time", "time step");
   f.answer("decay_time_numeric", p.decay_time, p.decay_time_error, "time",
-           "time for the amplitude to fall to the fraction; its error is the discretisation error, by step halving");
+           "time for the amplitude to fall to the fraction; its error is the discretisation error, by step halving (0: "
+           "none for an adaptive integrator)");
   f.field("decay_time_analytic", p.analytic, "time", "ln(1/fraction) m/kd");
   f.field("relative_error", p.relative_error, "1", "(numeric - analytic) / analytic");
   f.field("decay_rate_numeric", p.decay_rate, "1/time", "rate of the turning points' exponential decay");
@@ -508,8 +525,8 @@ DecayResult run_decay(const scenes::TwoBodyDefinition& base, const SpringPairSet
   for (double dt : s.decay_dts) {
     const auto m = decay_at(dt);
     // The same decay at dt/2 and dt/4 give its discretisation error.
-    const auto e = analysis::step_halving_error(m.time_to_fraction, decay_at(dt / 2).time_to_fraction,
-                                                decay_at(dt / 4).time_to_fraction);
+    const auto e = detail::discretisation_error(s.integrator, m.time_to_fraction, dt,
+                                                [&](double h) { return decay_at(h).time_to_fraction; });
     const double rel = (m.time_to_fraction - r.decay_time_analytic) / r.decay_time_analytic;
     r.by_dt.push_back({dt, m.time_to_fraction, e.error, r.decay_time_analytic, rel, m.decay_rate});
     if (decay_csv) io::write_row(*decay_csv, r.by_dt.back());
@@ -568,7 +585,8 @@ void describe(F& f, const RotationResult& r) {
   f.field("angular_velocity_min", r.angular_velocity_min, "1/time", "smallest angular velocity");
   f.field("angular_velocity_max", r.angular_velocity_max, "1/time", "largest angular velocity");
   f.answer("equilibrium_length_numeric", r.equilibrium_length_numeric, r.equilibrium_length_error, "length",
-           "mean length where the length's acceleration vanishes; its error is the discretisation error, by step halving");
+           "mean length where the length's acceleration vanishes; its error is the discretisation error, by step "
+           "halving (0: none for an adaptive integrator)");
   f.answer("equilibrium_length_analytic", r.equilibrium_length_analytic, "length",
            "root of J^2/(mu l^3) = ks (l - L), mu = m/2");
   f.field("equilibrium_angular_velocity", r.equilibrium_angular_velocity, "1/time", "angular velocity at that length");
@@ -634,8 +652,7 @@ RotationResult run_rotation(const scenes::TwoBodyDefinition& base, const SpringP
     });
     return meter.value();
   };
-  const auto equilibrium = analysis::step_halving_error(equilibrium_meter.value(), equilibrium_at(s.dt / 2),
-                                                        equilibrium_at(s.dt / 4));
+  const auto equilibrium = detail::discretisation_error(s.integrator, equilibrium_meter.value(), s.dt, equilibrium_at);
   const double mean_length = length_sum / static_cast<double>(n);
   RotationResult r;
   r.angular_momentum_initial = j0;
