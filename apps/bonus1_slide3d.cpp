@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
     app::add_slide_options(p, d, s, text, 3);
     p.add("floor", floor, "the rough floor", {"spheres", "cylinders"});
     p.add_flag("sweep", o.sweep, "run --surfaces random floors for each --sweep-v0 instead of a single run");
-    p.add_text("sweep-v0", o.sweep_speeds, "comma-separated initial speeds of the sweep [length/time]",
+    p.add_text("sweep-v0", o.sweep_speeds, "comma-separated initial speeds of the sweep [" + p.unit("length/time") + "]",
                [](const std::string& text) { app::number_list(text, {0.0, 1000.0, true, false}, 1); });
     p.add("surfaces", o.surfaces, "random floors (seeds seed, seed+1, ...) per speed in the sweep", "floors",
           app::Range::closed(2, 1e6));

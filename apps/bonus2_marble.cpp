@@ -146,7 +146,7 @@ int main(int argc, char** argv) {
     request.duration = o.t_end;
     const auto plan = experiments::plan_marble_drop(scene, d, kind, request);
     o.dt.value = settings.dt = plan.step.dt;  // summary.json: the dt used
-    std::cout << time_step_report(plan.step) << "; no-tunnelling dt <= " << plan.no_tunnelling_limit << " (auto "
+    std::cout << time_step_report(plan.step, p.units()) << "; no-tunnelling dt <= " << plan.no_tunnelling_limit << " (auto "
               << plan.no_tunnelling_auto << ")\n";
 
     app::Run run("bonus2_marble", p, o.out);

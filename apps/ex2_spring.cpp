@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
     p.add("sweep-periods", d.run.sweep_periods, "part b: oscillations simulated per dt of the sweep", "periods",
           app::Range::closed(2, 1e4));
     p.add("fraction", d.run.fraction, "part c: amplitude fraction whose time is measured", "1", {0.0, 1.0, true, true});
-    p.add_text("decay-dts", d.decay_dts, "part c: comma-separated time steps to measure the decay time with [time]",
+    p.add_text("decay-dts", d.decay_dts, "part c: comma-separated time steps to measure the decay time with [" + p.unit("time") + "]",
                [](const std::string& text) { app::number_list(text, decay_dt_range); });
     p.add_seed(d.seed);
     p.add_text("out", d.out, "output folder");

@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
                       "several v0 over many surfaces.");
     app::add_slide_options(p, d, s, text);
     p.add_flag("sweep", sweep, "sweep v0 over --surfaces random surfaces instead of a single run");
-    p.add_text("sweep-v0", sweep_speeds, "comma-separated initial speeds of the sweep [length/time]",
+    p.add_text("sweep-v0", sweep_speeds, "comma-separated initial speeds of the sweep [" + p.unit("length/time") + "]",
                [](const std::string& text) { app::number_list(text, {0.0, 1000.0, true, false}, 2); });
     p.add("surfaces", surfaces, "random surfaces (seeds seed, seed+1, ...) per speed in the sweep", "surfaces",
           app::Range::closed(2, 1e6));

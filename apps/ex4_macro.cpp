@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
     app::add_floors_option(p, seeds);
     p.add_flag("sweep", sweep, "sweep v0 over --surfaces random floors for parts a and b instead of single runs");
     p.add_optional_text("sweep-v0", sweep_speeds,
-                        "comma-separated initial speeds of the sweep [length/time]; default 3,5,7 for part a and "
+                        "comma-separated initial speeds of the sweep [" + p.unit("length/time") + "]; default 3,5,7 for part a and "
                         "5,10,15 for part b",
                         [](const std::string& text) { app::number_list(text, {0.0, 1000.0, true, false}, 2); });
     p.add("surfaces", surfaces, "random floors (seeds seed, seed+1, ...) per speed in the sweep", "surfaces",

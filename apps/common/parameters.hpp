@@ -222,6 +222,8 @@ class Parameters {
 
   const std::string& scenario_path() const { return scenario_path_; }
   io::UnitSystem units() const { return units_; }
+  /// A unit in dimension words as this app writes it, for help texts written by hand.
+  std::string unit(const std::string& words) const { return io::unit_label(words, units_); }
 
   /// Re-checks a parameter after the app changed it (e.g. a part-dependent default).
   void recheck(const std::string& name) const { check(find(name)); }

@@ -4,6 +4,7 @@
 /// refusal of an unstable step unless forced, in one function returning one plan.
 
 #include <springs/integrators/integrator.hpp>
+#include <springs/io/units.hpp>
 #include <springs/stability.hpp>
 
 #include <algorithm>
@@ -152,13 +153,15 @@ void describe(F& f, const TimeStepPlan& p) {
   f.field("forced", p.forced, "", "dt_used is not below the limit: run anyway because of --force");
 }
 
-/// One line for stdout: the estimate, the limit and the step.
-inline std::string time_step_report(const TimeStepPlan& p) {
+/// One line for stdout: the estimate, the limit and the step, in the run's units.
+inline std::string time_step_report(const TimeStepPlan& p, io::UnitSystem units = io::UnitSystem::normalised) {
   std::ostringstream s;
-  s << "stability: omega_max = " << p.estimate.omega_max << "/time, damping rate " << p.estimate.damping_rate
-    << "/time; " << integrator_name(p.integrator) << " limit dt < " << p.limit << "; dt = " << p.dt;
+  s << "stability: omega_max = " << p.estimate.omega_max << ", damping rate " << p.estimate.damping_rate << " ["
+    << io::unit_label("1/time", units) << "]; " << integrator_name(p.integrator) << " limit dt < " << p.limit
+    << "; dt = " << p.dt;
   if (p.automatic) s << " (auto)";
   if (p.substeps > 1) s << " in " << p.substeps << " substeps of " << p.dt_used;
+  s << " [" << io::unit_label("time", units) << "]";
   if (p.forced) s << " (ABOVE the limit: --force)";
   return s.str();
 }
