@@ -74,8 +74,8 @@ TEST_CASE("the AR(1) variance error covers the true variance at the stated rate"
   // Six series with phi = 0.99 (exercise 1's velocities), 7500 samples each: a 6.6 % error, so
   // that the interval's own scale (the measured variance) hardly moves its coverage. Over 1000
   // sets +-1.96 errors must cover the true variance 95 % of the time; the binomial spread of the
-  // rate is sqrt(0.95 0.05/1000) = 0.7 %, so 95 +- 3 % is a 4-sigma band, and an error 15 % too
-  // small or too large (coverage 90 % or 98 %) fails it.
+  // rate is sqrt(0.95 0.05/1000) = 0.7 %, so 95 +- 3 % is a 4-sigma band; an error 20 % too small
+  // (coverage 88 %) or 25 % too large (98.6 %) fails it.
   const double phi = 0.99, sigma2 = 1.0 / (1.0 - phi * phi);
   std::mt19937_64 rng(7);
   int covered = 0;
@@ -94,8 +94,8 @@ TEST_CASE("the AR(1) variance error is the spread of short series, and the mean 
   // Exercise 1's size: six series of 750 samples, about 45 independent ones, a 21 % error.
   // Over 2000 sets the standard deviation of the variances is known to 1/sqrt(2 x 2000) = 1.6 %
   // (plus a little for the chi-square's kurtosis): their ratio to the mean reported error is 1
-  // within 8 % (5 sigma). The corrected variances average to the truth within 3 % (their mean's
-  // error is 21 %/sqrt(2000) = 0.5 %, and the uncorrected mean subtraction would be 3.8 % low).
+  // within 8 % (5 sigma). The corrected variances average to the truth within 1.5 %: their mean's
+  // error is 21 %/sqrt(2000) = 0.5 %, and the uncorrected mean subtraction would be 3.8 % low.
   const double phi = 0.99, sigma2 = 1.0 / (1.0 - phi * phi);
   std::mt19937_64 rng(11);
   Spread spread;
@@ -104,7 +104,7 @@ TEST_CASE("the AR(1) variance error is the spread of short series, and the mean 
     spread.add(v.variance, v.error);
   }
   CHECK_THAT(spread.deviation() / spread.mean_error(), Catch::Matchers::WithinAbs(1.0, 0.08));
-  CHECK_THAT(spread.mean(), Catch::Matchers::WithinRel(sigma2, 0.03));
+  CHECK_THAT(spread.mean(), Catch::Matchers::WithinRel(sigma2, 0.015));
 }
 
 TEST_CASE("exercise 1's velocity variance agrees with the discrete Ornstein-Uhlenbeck value within its error",

@@ -176,6 +176,7 @@ class EnergyVariationMeter {
   explicit EnergyVariationMeter(double period) : period_(period) {}
 
   void add(double t, double e) {
+    if (!(period_ > 0.0)) return;  // no windows: no answer (NaN)
     if (!started_) {
       started_ = true;
       t0_ = t;

@@ -126,11 +126,15 @@ RandomWalkResult run_random_walk(const scenes::ThreeParticlesDefinition& d, cons
   r.velocity_variance = count ? (sum_v2 / count - mean_vx * mean_vx - mean_vy * mean_vy) / 2.0 : 0.0;
   if (d.drag > 0 && count > 0) {
     // Six independent series (three particles, two components) of count/3 samples, each an AR(1)
-    // series with phi = 1 - c dt/m (the kick with drag). Each component's mean is over its
-    // three series; the variance about it is corrected for what subtracting it removed.
+    // series with phi = 1 - c dt/m (the leap-frog kick with drag; the other integrators' phi
+    // differs from it by O((c dt/m)^2)). Each component's mean is over its three series; the
+    // variance about it is corrected for what subtracting it removed. |phi| >= 1 (c dt/m >= 2,
+    // only with --force) has no stationary state: no error estimate.
     const double phi = 1.0 - d.drag * plan.dt_used / d.mass;
-    r.velocity_variance /= 1.0 - analysis::ar1_mean_variance_ratio(phi, static_cast<double>(count) / 3.0, 3.0);
-    r.velocity_variance_error = analysis::ar1_variance_error(r.velocity_variance, phi, 2.0 * count);
+    if (std::abs(phi) < 1.0) {
+      r.velocity_variance /= 1.0 - analysis::ar1_mean_variance_ratio(phi, static_cast<double>(count) / 3.0, 3.0);
+      r.velocity_variance_error = analysis::ar1_variance_error(r.velocity_variance, phi, 2.0 * count);
+    }
   }
   r.final_positions.assign(model.system.x.data(), model.system.x.data() + model.system.x.size());
   r.displacement_rms = std::sqrt((model.system.x - x0).rowwise().squaredNorm().mean());
