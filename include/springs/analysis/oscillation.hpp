@@ -2,7 +2,7 @@
 /// \file oscillation.hpp
 /// Turning points, periods, amplitude decay and energy variation of sampled oscillations, each
 /// measured one sample at a time (no series stored: a run of any length measures in constant
-/// memory), and the same over stored samples.
+/// memory); turning points, period and decay also over stored samples.
 
 #include <algorithm>
 #include <cmath>
@@ -226,15 +226,5 @@ class EnergyVariationMeter {
   double t_last_ = 0.0, e_last_ = 0.0;
   double worst_ = std::numeric_limits<double>::quiet_NaN();
 };
-
-/// The largest relative energy variation per period of stored samples (EnergyVariationMeter
-/// over them) [1]; NaN if no complete window fits.
-inline double max_variation_per_period(const std::vector<double>& t, const std::vector<double>& e, double period) {
-  if (t.empty() || !(period > 0.0)) return std::numeric_limits<double>::quiet_NaN();
-  EnergyVariationMeter meter(period);
-  const std::size_t n = std::min(t.size(), e.size());
-  for (std::size_t i = 0; i < n; ++i) meter.add(t[i], e[i]);
-  return meter.result();
-}
 
 }  // namespace springs::analysis
